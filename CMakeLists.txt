@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(lumis VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Physical illumination for augmented reality")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# ccache makes the 2-core CI rebuilds cheap; it is optional.
+find_program(LUMIS_CCACHE ccache)
+if(LUMIS_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${LUMIS_CCACHE})
+endif()
+
+option(LUMIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LUMIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(LUMIS_WERROR "Treat warnings as errors" OFF)
+
+# One warning set for every lumis target (not for third-party code).
+add_library(lumis_warnings INTERFACE)
+target_compile_options(lumis_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  $<$<BOOL:${LUMIS_WERROR}>:-Werror>)
+
+set(LUMIS_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+
+add_subdirectory(sdk)
+add_subdirectory(cli)
+if(LUMIS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LUMIS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+#pragma once
+// The `lumis` command's subcommands. Each returns the process exit code; errors go to stderr.
+#include <span>
+
+namespace lumis::cli {
+
+int lightsCommand(std::span<char* const> args);
+
+} // namespace lumis::cli

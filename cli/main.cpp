@@ -1,0 +1,41 @@
+// `lumis COMMAND ...`: the command-line front end of the SDK.
+#include "command.hpp"
+
+#include "core/error.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <span>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lumis COMMAND [ARGS]\n"
+    "commands:\n"
+    "  lights PANO [--mode thesis|sphere] [--max-res W] [--json]\n"
+    "         detect the light sources in an equirectangular panorama (EXR, HDR, PNG, JPEG)\n"
+    "run 'lumis COMMAND --help' for a command's options\n";
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+        std::fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const std::span<char* const> rest(argv + 2, static_cast<std::size_t>(argc - 2));
+    try {
+        if (std::strcmp(argv[1], "lights") == 0)
+            return lumis::cli::lightsCommand(rest);
+        std::fprintf(stderr, "lumis: unknown command '%s'\n%s", argv[1], kUsage);
+        return 2;
+    } catch (const lumis::Error& e) {
+        std::fprintf(stderr, "lumis %s: %s\n", argv[1], e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lumis %s: unexpected error: %s\n", argv[1], e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,24 @@
+# lumis::core — images, the sphere, light estimation. GLM + OpenCV only: no OpenGL, no OSG.
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(glm REQUIRED)
+
+add_library(lumis_core
+  image/panorama.cpp
+  image/image_io.cpp
+  sphere/equirect_grid.cpp
+  sphere/spherical_cap.cpp
+  lights/detect_incident_lights.cpp
+  lights/working_image.cpp
+  lights/background_statistics.cpp
+  lights/candidate_regions.cpp
+  lights/aperture_photometry.cpp
+  lights/sphere_detector.cpp
+  lights/thesis_detector.cpp
+  lights/light_properties.cpp
+)
+add_library(lumis::core ALIAS lumis_core)
+target_include_directories(lumis_core PUBLIC ${PROJECT_SOURCE_DIR}/sdk)
+target_link_libraries(lumis_core
+  PUBLIC glm::glm opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs lumis_warnings)
+target_compile_features(lumis_core PUBLIC cxx_std_20)

@@ -1,0 +1,42 @@
+#pragma once
+// What light detection returns: the real light sources seen in a radiance map.
+#include <glm/vec3.hpp>
+
+#include <vector>
+
+namespace lumis {
+
+enum class LightDetectionMode {
+    Sphere, // default: regions and centroids on the sphere, background-relative threshold
+    Thesis, // Alhakamy (2020): 8-bit luminance, blur, median threshold, morphology, contours
+};
+
+struct Light {
+    glm::dvec3 direction{0.0, 0.0, 1.0}; // unit vector from the scene towards the light (world)
+    double azimuth_deg = 0.0;            // from +Y towards +X, (−180, 180]
+    double elevation_deg = 0.0;          // +90 is the zenith (+Z)
+    glm::dvec3 color{1.0, 1.0, 1.0};     // linear RGB, largest component 1
+    double intensity = 0.0;              // mean luminance of the light's radiance over its disc
+    double relative_intensity = 0.0;     // intensity ÷ the map's mean luminance (the thesis' measure)
+    glm::dvec3 irradiance_rgb{0.0};      // ∫ L dω over the light, background removed (linear RGB)
+    double irradiance = 0.0;             // luminance of irradiance_rgb
+    double solid_angle_sr = 0.0;         // area of the light's disc on the sphere
+    double angular_radius_deg = 0.0;     // radius of a disc of that solid angle
+    double shadow_softness = 0.0;        // 0 = hard (point-like) … 1 = fully soft (broad), see docs/lights.md
+    bool saturated = false;              // the source clipped inside the light: intensity and
+                                         // irradiance are lower bounds
+};
+
+struct LightEstimate {
+    std::vector<Light> lights;       // strongest first (by irradiance)
+    int width = 0, height = 0;       // of the panorama
+    int working_width = 0;           // resolution the regions were found at
+    double background_luminance = 0; // robust (solid-angle-weighted median) luminance of the map
+    double threshold = 0;            // luminance a candidate pixel had to exceed
+    double total_irradiance = 0;     // ∫ Y dω over the whole sphere
+    long long nonfinite_pixels = 0;  // NaN/Inf pixels, ignored
+    int candidates = 0;              // regions examined before the contrast/power/merge rules
+    double time_ms = 0;              // wall time of the whole detection
+};
+
+} // namespace lumis

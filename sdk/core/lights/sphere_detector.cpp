@@ -1,0 +1,120 @@
+// Sphere mode: regions found on the sphere at the working resolution, each light measured at
+// full resolution, then the rules that keep only real, distinct, significant lights.
+#include "core/image/color.hpp"
+#include "core/lights/detectors.hpp"
+#include "core/lights/light_properties.hpp"
+#include "core/sphere/equirect.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lumis::detail {
+namespace {
+
+constexpr int kUnresolvedCorePixels = 4;
+// A clipped region of one or two pixels cannot be told from clipped sensor or render noise.
+constexpr int kMinSaturatedCorePixels = 3;
+
+double angleBetween(const glm::dvec3& a, const glm::dvec3& b)
+{
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+// Lights whose discs are closer than `merge_angle` become one light: irradiance and area add,
+// the direction is the irradiance-weighted mean.
+void mergeCloseLights(std::vector<Light>& lights, double merge_angle)
+{
+    bool merged = true;
+    while (merged) {
+        merged = false;
+        for (std::size_t a = 0; a < lights.size() && !merged; ++a) {
+            for (std::size_t c = a + 1; c < lights.size() && !merged; ++c) {
+                Light& x = lights[a];
+                const Light& y = lights[c];
+                const double gap = angleBetween(x.direction, y.direction) -
+                                   equirect::radians(x.angular_radius_deg + y.angular_radius_deg);
+                if (gap >= merge_angle)
+                    continue;
+                const double area = x.solid_angle_sr + y.solid_angle_sr;
+                x.direction = x.direction * x.irradiance + y.direction * y.irradiance;
+                x.intensity = area > 0.0 ? (x.intensity * x.solid_angle_sr + y.intensity * y.solid_angle_sr) / area : 0.0;
+                x.irradiance_rgb += y.irradiance_rgb;
+                x.solid_angle_sr = area;
+                x.saturated = x.saturated || y.saturated;
+                completeLight(x);
+                lights.erase(lights.begin() + static_cast<std::ptrdiff_t>(c));
+                merged = true;
+            }
+        }
+    }
+}
+
+void sortByIrradiance(std::vector<Light>& lights)
+{
+    std::stable_sort(lights.begin(), lights.end(),
+                     [](const Light& a, const Light& b) { return a.irradiance > b.irradiance; });
+}
+
+} // namespace
+
+LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& opt,
+                             DetectionBuffers& b)
+{
+    LightEstimate est;
+    est.width = pano.width();
+    est.height = pano.height();
+
+    buildWorkingImage(pano.rgb, workingScale(pano.width(), pano.height(), opt.working_width), b.work);
+    est.working_width = b.work.mean_rgb.cols;
+    est.nonfinite_pixels = b.work.nonfinite;
+    b.work_grid.resize(b.work.mean_rgb.cols, b.work.mean_rgb.rows);
+    b.full_grid.resize(pano.width(), pano.height());
+
+    const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
+    est.background_luminance = stats.median;
+    est.total_irradiance = stats.total_irradiance;
+    if (!(b.work.max_luminance > 0.0f))
+        return est; // all black (or all invalid): no light
+
+    // Candidates stand out from the room: ratio × its median, with a floor for maps that are
+    // mostly black. An LDR source clips, so there the candidates are the near-clipped pixels.
+    const double background = std::max(stats.median, 1e-3 * stats.mean);
+    double threshold = opt.detection_ratio * background;
+    if (pano.isLowDynamicRange())
+        threshold = std::min(threshold, 0.75 * pano.clip_level);
+    est.threshold = threshold;
+
+    findCandidateRegions(threshold, background, opt.max_candidates, b);
+    est.candidates = static_cast<int>(b.candidates.size());
+
+    std::vector<Light> lights;
+    for (const LightCandidate& c : b.candidates) {
+        CandidateShape shape;
+        Light light = measureCandidate(pano, c, b, shape);
+        const double needed = light.saturated ? opt.min_contrast_saturated : opt.min_contrast;
+        // An unresolved light (a few pixels) has no measurable profile: contrast alone decides.
+        const bool resolved = shape.core_pixels > kUnresolvedCorePixels;
+        const bool sharp = !resolved || light.saturated || shape.flatness >= opt.min_flatness;
+        const bool big_enough = !light.saturated || shape.core_pixels >= kMinSaturatedCorePixels;
+        if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough)
+            lights.push_back(light);
+    }
+    sortByIrradiance(lights);
+    mergeCloseLights(lights, equirect::radians(opt.merge_angle_deg));
+
+    // A clipped light's power is unknown (its radiance is a lower bound), so the power rule
+    // cannot judge it: clipped lights are kept (docs/lights.md discusses what that costs in LDR).
+    const double min_power = opt.min_power_fraction * stats.total_irradiance;
+    std::erase_if(lights, [min_power](const Light& l) { return !l.saturated && l.irradiance < min_power; });
+    sortByIrradiance(lights);
+    if (static_cast<int>(lights.size()) > opt.max_lights)
+        lights.resize(static_cast<std::size_t>(opt.max_lights));
+    for (Light& l : lights)
+        l.relative_intensity = stats.mean > 0.0 ? l.intensity / stats.mean : 0.0;
+    est.lights = std::move(lights);
+    return est;
+}
+
+} // namespace lumis::detail

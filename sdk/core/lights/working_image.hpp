@@ -1,0 +1,24 @@
+#pragma once
+// The one pass over every source pixel: block averages at the working resolution, the block
+// peaks (so a 1-pixel light survives downsampling) and the NaN/Inf count.
+#include <opencv2/core/mat.hpp>
+
+namespace lumis {
+
+struct WorkingImage {
+    cv::Mat mean_rgb;       // CV_32FC3 block means of the finite pixels (0 if none)
+    cv::Mat mean_luminance; // CV_32F luminance of mean_rgb
+    cv::Mat peak_luminance; // CV_32F brightest finite pixel luminance in each block
+    int scale = 1;          // source pixels per working pixel along each axis
+    long long nonfinite = 0;
+    float max_luminance = 0.0f;
+};
+
+// Smallest integer scale ≥ width / working_width that divides the height (so the working image
+// is itself an exact equirectangular grid). working_width ≤ 0 means full resolution.
+int workingScale(int width, int height, int working_width);
+
+// Fills `out` (its buffers are reused when the size is unchanged). Negative values count as 0.
+void buildWorkingImage(const cv::Mat& rgb, int scale, WorkingImage& out);
+
+} // namespace lumis
