@@ -79,8 +79,12 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
     });
 
     // Core: the pixels above half the peak over the background. For a uniform disc that is the
-    // disc itself (edge pixels more than half covered), so its area and centre are unbiased.
+    // disc itself (edge pixels more than half covered), so its centre is unbiased. The plateau
+    // (pixels above 90 % of the peak) gives the disc's radiance.
     const double level = bg_y + 0.5 * (peak - bg_y);
+    const double plateau_level = bg_y + 0.9 * (peak - bg_y);
+    double plateau_sum = 0.0;
+    int plateau_pixels = 0;
     const float clip = 0.999f * pano.clip_level;
     glm::dvec3 centre_sum(0.0);
     double area = 0.0, radiance_sum = 0.0;
@@ -97,22 +101,34 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
         ++core_pixels;
         radiance_sum += y * d_omega;
         centre_sum += (y - bg_y) * d_omega * b.full_grid.direction(i, j);
+        if (y >= plateau_level) {
+            plateau_sum += y - bg_y;
+            ++plateau_pixels;
+        }
         if (!saturated && pano.isLowDynamicRange()) {
             const float* p = pano.rgb.ptr<float>(j) + 3 * i;
             saturated = std::max({p[0], p[1], p[2]}) >= clip;
         }
     }
 
+    // Area of the flat disc that delivers the measured excess at the plateau radiance: exact for
+    // a uniform disc whatever the pixel grid (the half-maximum area is quantised in whole rows
+    // at the poles), and the equivalent disc of a light with a soft profile.
+    const double plateau = plateau_pixels > 0 ? plateau_sum / plateau_pixels : 0.0;
+    const double excess_y = color::kLumaR * excess.r + color::kLumaG * excess.g + color::kLumaB * excess.b;
+    const double solid_angle = plateau > 0.0 && excess_y > 0.0 ? excess_y / plateau : area;
+    const double core_mean = area > 0.0 ? radiance_sum / area : 0.0;
+
     Light light;
     light.direction = glm::length(centre_sum) > 0.0 ? centre_sum : c.centre;
-    light.solid_angle_sr = area;
-    light.intensity = area > 0.0 ? radiance_sum / area : 0.0;
+    light.solid_angle_sr = solid_angle;
+    light.intensity = bg_y + plateau;
     // The excess over the background, plus the background the light's disc hides: L·Ω for a disc.
-    light.irradiance_rgb = excess + bg * area;
+    light.irradiance_rgb = excess + bg * solid_angle;
     light.saturated = saturated;
     completeLight(light);
-    shape.contrast = bg_y > 0.0 ? light.intensity / bg_y : std::numeric_limits<double>::infinity();
-    shape.flatness = peak > bg_y ? (light.intensity - bg_y) / (peak - bg_y) : 0.0;
+    shape.contrast = bg_y > 0.0 ? core_mean / bg_y : std::numeric_limits<double>::infinity();
+    shape.flatness = peak > bg_y ? (core_mean - bg_y) / (peak - bg_y) : 0.0;
     shape.core_pixels = core_pixels;
     return light;
 }
