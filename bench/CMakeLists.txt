@@ -1,0 +1,9 @@
+# Speed (Google Benchmark) and speed-vs-error reports. Numbers go to docs/, never into tests.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_lights bench_lights.cpp)
+target_link_libraries(bench_lights PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core lumis_warnings)
+
+add_executable(lights_report lights_report.cpp)
+target_link_libraries(lights_report PRIVATE lumis::core lumis_test_support opencv_core lumis_warnings)
+target_compile_definitions(lights_report PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}")

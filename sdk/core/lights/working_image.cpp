@@ -10,76 +10,77 @@
 namespace lumis {
 namespace {
 
-// Per-row scratch, reused across rows and frames.
-struct RowScratch {
-    std::vector<float> r, g, b, y, valid;
-    void resize(std::size_t n)
+// Column accumulators of one block row, interleaved like the source (3 floats a pixel).
+struct BlockRowAccumulator {
+    std::vector<float> sum, max; // per source column and channel: Σ and max of clamped values
+    std::vector<int> invalid;    // per source column: NaN/Inf pixels
+    void reset(std::size_t columns)
     {
-        r.resize(n);
-        g.resize(n);
-        b.resize(n);
-        y.resize(n);
-        valid.resize(n);
+        sum.assign(3 * columns, 0.0f);
+        max.assign(3 * columns, 0.0f);
+        invalid.assign(columns, 0);
     }
 };
 
-// Splits one interleaved source row into clean planes: NaN/Inf pixels become 0 with valid = 0,
-// negative channels become 0. This loop touches every source pixel and bounds the cost of the
-// whole detection, so it uses OpenCV's portable SIMD (SSE2/NEON baseline).
-void decodeRow(const float* p, int n, RowScratch& s)
+// True when every value of the row is finite: x − x is 0 for finite x and NaN otherwise. The
+// flags are OR-ed (a one-cycle dependency), so the loop streams at memory speed.
+bool rowIsFinite(const float* p, int n)
 {
-    float* r = s.r.data();
-    float* g = s.g.data();
-    float* b = s.b.data();
-    float* y = s.y.data();
-    float* v = s.valid.data();
-    int i = 0;
+    int k = 0;
+    bool bad = false;
 #if CV_SIMD128
-    const cv::v_float32x4 zero = cv::v_setzero_f32(), one = cv::v_setall_f32(1.0f);
-    const cv::v_float32x4 kr = cv::v_setall_f32(color::kLumaR), kg = cv::v_setall_f32(color::kLumaG),
-                          kb = cv::v_setall_f32(color::kLumaB);
-    for (; i + 4 <= n; i += 4) {
-        cv::v_float32x4 pr, pg, pb;
-        cv::v_load_deinterleave(p + 3 * i, pr, pg, pb);
-        const cv::v_float32x4 sum = pr + pg + pb;
-        const cv::v_float32x4 ok = (sum - sum) == zero; // all-ones lanes where every channel is finite
-        pr = cv::v_select(ok, cv::v_max(pr, zero), zero);
-        pg = cv::v_select(ok, cv::v_max(pg, zero), zero);
-        pb = cv::v_select(ok, cv::v_max(pb, zero), zero);
-        cv::v_store(r + i, pr);
-        cv::v_store(g + i, pg);
-        cv::v_store(b + i, pb);
-        cv::v_store(y + i, cv::v_fma(pb, kb, cv::v_fma(pg, kg, pr * kr)));
-        cv::v_store(v + i, cv::v_select(ok, one, zero));
+    cv::v_float32x4 flags0 = cv::v_setzero_f32(), flags1 = cv::v_setzero_f32();
+    for (; k + 8 <= n; k += 8) {
+        const cv::v_float32x4 a = cv::v_load(p + k), b = cv::v_load(p + k + 4);
+        const cv::v_float32x4 da = a - a, db = b - b;
+        flags0 = flags0 | (da != da);
+        flags1 = flags1 | (db != db);
+    }
+    bad = cv::v_check_any(flags0 | flags1);
+#endif
+    for (; k < n; ++k)
+        bad = bad || !(p[k] - p[k] == 0.0f);
+    return !bad;
+}
+
+// The common case, a row without NaN/Inf: straight vector adds and maxima over the interleaved
+// values, no per-pixel work. This loop reads every source pixel and bounds the detection's cost.
+void accumulateFiniteRow(const float* p, int n, BlockRowAccumulator& a)
+{
+    float* sum = a.sum.data();
+    float* mx = a.max.data();
+    int k = 0;
+#if CV_SIMD128
+    const cv::v_float32x4 zero = cv::v_setzero_f32();
+    for (; k + 4 <= n; k += 4) {
+        const cv::v_float32x4 v = cv::v_max(cv::v_load(p + k), zero);
+        cv::v_store(sum + k, cv::v_load(sum + k) + v);
+        cv::v_store(mx + k, cv::v_max(cv::v_load(mx + k), v));
     }
 #endif
-    for (; i < n; ++i) {
-        const float pr = p[3 * i], pg = p[3 * i + 1], pb = p[3 * i + 2];
-        const float sum = pr + pg + pb;
-        const bool ok = (sum - sum) == 0.0f; // 0 when finite, NaN if any channel is NaN/Inf
-        r[i] = ok && pr > 0.0f ? pr : 0.0f;
-        g[i] = ok && pg > 0.0f ? pg : 0.0f;
-        b[i] = ok && pb > 0.0f ? pb : 0.0f;
-        y[i] = color::kLumaR * r[i] + color::kLumaG * g[i] + color::kLumaB * b[i];
-        v[i] = ok ? 1.0f : 0.0f;
+    for (; k < n; ++k) {
+        const float v = std::max(p[k], 0.0f);
+        sum[k] += v;
+        mx[k] = std::max(mx[k], v);
     }
 }
 
-// acc[i] += x[i] and peak[i] = max(peak[i], y[i]) over a whole row (vectorised by the compiler).
-void accumulateRow(const RowScratch& s, int n, RowScratch& acc)
+// A row with NaN/Inf somewhere: pixel by pixel, dropping (and counting) the bad pixels.
+void accumulateRowSkippingNonFinite(const float* p, int columns, BlockRowAccumulator& a)
 {
-    const auto add = [n](const float* __restrict x, float* __restrict a) {
-        for (int i = 0; i < n; ++i)
-            a[i] += x[i];
-    };
-    add(s.r.data(), acc.r.data());
-    add(s.g.data(), acc.g.data());
-    add(s.b.data(), acc.b.data());
-    add(s.valid.data(), acc.valid.data());
-    const float* __restrict y = s.y.data();
-    float* __restrict peak = acc.y.data();
-    for (int i = 0; i < n; ++i)
-        peak[i] = peak[i] > y[i] ? peak[i] : y[i];
+    for (int i = 0; i < columns; ++i) {
+        const float* q = p + 3 * i;
+        const float s = q[0] + q[1] + q[2];
+        if (!(s - s == 0.0f)) {
+            ++a.invalid[static_cast<std::size_t>(i)];
+            continue;
+        }
+        for (int c = 0; c < 3; ++c) {
+            const float v = std::max(q[c], 0.0f);
+            a.sum[static_cast<std::size_t>(3 * i + c)] += v;
+            a.max[static_cast<std::size_t>(3 * i + c)] = std::max(a.max[static_cast<std::size_t>(3 * i + c)], v);
+        }
+    }
 }
 
 } // namespace
@@ -104,65 +105,46 @@ void buildWorkingImage(const cv::Mat& rgb, int scale, WorkingImage& out)
     out.mean_luminance.create(wh, ww, CV_32F);
     out.peak_luminance.create(wh, ww, CV_32F);
 
-    // Rows of a block are summed column by column first (vector adds), then each block's
-    // columns once per block row.
-    thread_local RowScratch row, acc;
-    row.resize(static_cast<std::size_t>(width));
-    acc.resize(static_cast<std::size_t>(width));
-
-    thread_local std::vector<float> inverse_count;
-    inverse_count.resize(static_cast<std::size_t>(scale * scale + 1));
-    inverse_count[0] = 0.0f;
-    for (std::size_t n = 1; n < inverse_count.size(); ++n)
-        inverse_count[n] = 1.0f / static_cast<float>(n);
-
-    double valid_total = 0.0;
+    thread_local BlockRowAccumulator acc;
+    long long invalid_total = 0;
     float global_max = 0.0f;
     for (int by = 0; by < wh; ++by) {
-        decodeRow(rgb.ptr<float>(by * scale), width, scale == 1 ? acc : row);
-        if (scale > 1) {
-            acc.r = row.r;
-            acc.g = row.g;
-            acc.b = row.b;
-            acc.y = row.y;
-            acc.valid = row.valid;
-            for (int dy = 1; dy < scale; ++dy) {
-                decodeRow(rgb.ptr<float>(by * scale + dy), width, row);
-                accumulateRow(row, width, acc);
-            }
+        acc.reset(static_cast<std::size_t>(width));
+        for (int dy = 0; dy < scale; ++dy) {
+            const float* p = rgb.ptr<float>(by * scale + dy);
+            if (rowIsFinite(p, 3 * width))
+                accumulateFiniteRow(p, 3 * width, acc);
+            else
+                accumulateRowSkippingNonFinite(p, width, acc);
         }
         auto* mean = out.mean_rgb.ptr<cv::Vec3f>(by);
         auto* mean_y = out.mean_luminance.ptr<float>(by);
         auto* peak_y = out.peak_luminance.ptr<float>(by);
-        if (scale == 1) {
-            for (int i = 0; i < width; ++i) {
-                mean[i] = {acc.r[i], acc.g[i], acc.b[i]};
-                global_max = std::max(global_max, acc.y[i]);
-                valid_total += acc.valid[i];
-            }
-            std::copy(acc.y.begin(), acc.y.end(), mean_y);
-            std::copy(acc.y.begin(), acc.y.end(), peak_y);
-            continue;
-        }
-        int i = 0;
+        const float* sum = acc.sum.data();
+        const float* mx = acc.max.data();
         for (int bx = 0; bx < ww; ++bx) {
-            float sr = 0.0f, sg = 0.0f, sb = 0.0f, pk = 0.0f, n = 0.0f;
-            for (int dx = 0; dx < scale; ++dx, ++i) {
-                sr += acc.r[i];
-                sg += acc.g[i];
-                sb += acc.b[i];
-                pk = std::max(pk, acc.y[i]);
-                n += acc.valid[i];
+            float s[3] = {0.0f, 0.0f, 0.0f}, m[3] = {0.0f, 0.0f, 0.0f};
+            int invalid = 0;
+            for (int dx = 0; dx < scale; ++dx) {
+                const int i = bx * scale + dx;
+                for (int c = 0; c < 3; ++c) {
+                    s[c] += sum[3 * i + c];
+                    m[c] = std::max(m[c], mx[3 * i + c]);
+                }
+                invalid += acc.invalid[static_cast<std::size_t>(i)];
             }
-            const float inv = inverse_count[static_cast<std::size_t>(n)];
-            mean[bx] = {sr * inv, sg * inv, sb * inv};
+            const int valid = scale * scale - invalid;
+            const float inv = valid > 0 ? 1.0f / static_cast<float>(valid) : 0.0f;
+            mean[bx] = {s[0] * inv, s[1] * inv, s[2] * inv};
             mean_y[bx] = color::luminance(mean[bx][0], mean[bx][1], mean[bx][2]);
-            peak_y[bx] = pk;
-            global_max = std::max(global_max, pk);
-            valid_total += n;
+            // The luminance of the per-channel maxima: exact for one pixel, and for a block an
+            // upper bound that is reached when one pixel (a small light) holds all three maxima.
+            peak_y[bx] = color::luminance(m[0], m[1], m[2]);
+            global_max = std::max(global_max, peak_y[bx]);
+            invalid_total += invalid;
         }
     }
-    out.nonfinite = static_cast<long long>(rgb.total()) - static_cast<long long>(valid_total);
+    out.nonfinite = invalid_total;
     out.max_luminance = global_max;
 }
 

@@ -8,7 +8,8 @@ namespace lumis {
 struct WorkingImage {
     cv::Mat mean_rgb;       // CV_32FC3 block means of the finite pixels (0 if none)
     cv::Mat mean_luminance; // CV_32F luminance of mean_rgb
-    cv::Mat peak_luminance; // CV_32F brightest finite pixel luminance in each block
+    cv::Mat peak_luminance; // CV_32F luminance of the per-channel maxima of each block (the
+                            // brightest pixel's luminance when one pixel holds all three)
     int scale = 1;          // source pixels per working pixel along each axis
     long long nonfinite = 0;
     float max_luminance = 0.0f;
