@@ -28,6 +28,7 @@ void detect(benchmark::State& state, lumis::LightDetectionMode mode)
     options.mode = mode;
     options.working_width = static_cast<int>(state.range(1));
     lumis::LightDetector detector;
+    detector.detect(pano, options); // first frame: buffers are allocated (not what a stream pays)
     std::size_t lights = 0;
     for (auto _ : state) {
         const lumis::LightEstimate est = detector.detect(pano, options);

@@ -33,6 +33,7 @@ void validate(const LightDetectionOptions& o)
             "min_contrast_saturated", "must be >= 1");
     require(std::isfinite(o.min_flatness) && o.min_flatness >= 0.0 && o.min_flatness <= 1.0, "min_flatness",
             "must be in [0, 1]");
+    require(std::isfinite(o.strong_contrast) && o.strong_contrast >= 1.0, "strong_contrast", "must be >= 1");
     require(o.max_candidates >= 1, "max_candidates", "must be >= 1");
     require(o.thesis_static_threshold <= 255.0, "thesis_static_threshold", "must be <= 255 (or < 0 for automatic)");
     require(std::isfinite(o.thesis_median_sigma) && o.thesis_median_sigma >= 0.0, "thesis_median_sigma", "must be >= 0");

@@ -23,6 +23,7 @@ struct LightDetectionOptions {
     double min_contrast_saturated = 1.5; // same for clipped LDR lights (clipping hides contrast)
     double min_flatness = 0.8;        // emitters have sharp edges: mean/peak of the core above the
                                       // background; lit walls and hot spots are ≈ 0.6–0.7
+    double strong_contrast = 30.0;    // above this contrast no sharp edge is needed (glare)
     int max_candidates = 64;          // bounds the work on pathological (very textured) maps
 
     // Thesis mode.

@@ -8,6 +8,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstdint>
 #include <vector>
 
 namespace lumis::detail {
@@ -17,6 +18,7 @@ struct LightCandidate {
     glm::dvec3 centre;    // unit vector
     double aperture = 0;  // radians: the cap that holds the light and its blur
     int owner = 0;        // its id in the ownership map
+    bool skirt = false;   // its peak borders a brighter light: part of that light's glare
 };
 
 struct DetectionBuffers {
@@ -24,7 +26,9 @@ struct DetectionBuffers {
     EquirectGrid work_grid, full_grid;
     std::vector<double> histogram;
     cv::Mat owner;                         // CV_32S, working resolution: 0 = free, else candidate id
-    std::vector<int> seeds, stack, region;
+    std::vector<int> bright, seeds, stack, region;
+    std::vector<double> region_power;
+    std::vector<std::uint64_t> sort_keys;
     std::vector<RowSpan> spans;
     std::vector<float> ring_r, ring_g, ring_b;
     std::vector<int> aperture_index;
@@ -33,10 +37,11 @@ struct DetectionBuffers {
     cv::Mat thesis_gray, thesis_blur, thesis_mask, thesis_region;
 };
 
-// Sphere mode, step 1: seeds above `threshold` in brightness order, each grown over the pixels
-// above half its peak (the light's core), then claiming its aperture; fills buffers.candidates.
-void findCandidateRegions(double threshold, double background, int max_candidates,
-                          DetectionBuffers& buffers);
+// Sphere mode, step 1: the prominent peaks above `threshold` whose region carries at least
+// `min_power` (or reaches `clip`), brightest first, each grown over the pixels above half its
+// peak (the light's core), then claiming its aperture; fills buffers.candidates.
+void findCandidateRegions(double threshold, double background, double min_power, float clip,
+                          int max_candidates, DetectionBuffers& buffers);
 
 // What tells an emitter from a lit surface (docs/lights.md): emitters stand well above their
 // surroundings and have sharp edges (a flat top), lit walls and reflections of broad lobes

@@ -35,7 +35,7 @@ struct LightEstimate {
     double threshold = 0;            // luminance a candidate pixel had to exceed
     double total_irradiance = 0;     // ∫ Y dω over the whole sphere
     long long nonfinite_pixels = 0;  // NaN/Inf pixels, ignored
-    int candidates = 0;              // regions examined before the contrast/power/merge rules
+    int candidates = 0;              // regions measured before the contrast/shape/power/merge rules
     double time_ms = 0;              // wall time of the whole detection
 };
 

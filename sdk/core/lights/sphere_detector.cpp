@@ -86,17 +86,28 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
         threshold = std::min(threshold, 0.75 * pano.clip_level);
     est.threshold = threshold;
 
-    findCandidateRegions(threshold, background, opt.max_candidates, b);
-    est.candidates = static_cast<int>(b.candidates.size());
+    // The power rule, applied early and loosely (the region at the working resolution misses the
+    // light's blur), spares measuring specks of noise; it is applied exactly after measuring.
+    const double min_power = opt.min_power_fraction * stats.total_irradiance;
+    const float clip = 0.999f * pano.clip_level;
+    findCandidateRegions(threshold, background, 0.25 * min_power, clip, opt.max_candidates, b);
+    est.candidates = static_cast<int>(std::count_if(b.candidates.begin(), b.candidates.end(),
+                                                    [](const LightCandidate& c) { return !c.skirt; }));
 
     std::vector<Light> lights;
     for (const LightCandidate& c : b.candidates) {
+        if (c.skirt)
+            continue;
         CandidateShape shape;
         Light light = measureCandidate(pano, c, b, shape);
         const double needed = light.saturated ? opt.min_contrast_saturated : opt.min_contrast;
         // An unresolved light (a few pixels) has no measurable profile: contrast alone decides.
         const bool resolved = shape.core_pixels > kUnresolvedCorePixels;
-        const bool sharp = !resolved || light.saturated || shape.flatness >= opt.min_flatness;
+        // A lit surface is never many times brighter than the room (its radiance is bounded by
+        // the light falling on it), so a very strong contrast needs no sharp edge: a glaring sun
+        // in a photographed sky is a soft blob.
+        const bool sharp = !resolved || light.saturated || shape.flatness >= opt.min_flatness ||
+                           shape.contrast >= opt.strong_contrast;
         const bool big_enough = !light.saturated || shape.core_pixels >= kMinSaturatedCorePixels;
         if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough)
             lights.push_back(light);
@@ -106,7 +117,6 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
 
     // A clipped light's power is unknown (its radiance is a lower bound), so the power rule
     // cannot judge it: clipped lights are kept (docs/lights.md discusses what that costs in LDR).
-    const double min_power = opt.min_power_fraction * stats.total_irradiance;
     std::erase_if(lights, [min_power](const Light& l) { return !l.saturated && l.irradiance < min_power; });
     sortByIrradiance(lights);
     if (static_cast<int>(lights.size()) > opt.max_lights)

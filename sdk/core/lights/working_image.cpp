@@ -10,76 +10,127 @@
 namespace lumis {
 namespace {
 
-// Column accumulators of one block row, interleaved like the source (3 floats a pixel).
+// Column sums and maxima of one block row, interleaved like the source (3 floats a pixel).
 struct BlockRowAccumulator {
-    std::vector<float> sum, max; // per source column and channel: Σ and max of clamped values
-    std::vector<int> invalid;    // per source column: NaN/Inf pixels
-    void reset(std::size_t columns)
+    std::vector<float> sum, max;
+    void resize(std::size_t columns)
     {
-        sum.assign(3 * columns, 0.0f);
-        max.assign(3 * columns, 0.0f);
-        invalid.assign(columns, 0);
+        sum.resize(3 * columns);
+        max.resize(3 * columns);
     }
 };
 
-// True when every value of the row is finite: x − x is 0 for finite x and NaN otherwise. The
-// flags are OR-ed (a one-cycle dependency), so the loop streams at memory speed.
-bool rowIsFinite(const float* p, int n)
-{
-    int k = 0;
-    bool bad = false;
-#if CV_SIMD128
-    cv::v_float32x4 flags0 = cv::v_setzero_f32(), flags1 = cv::v_setzero_f32();
-    for (; k + 8 <= n; k += 8) {
-        const cv::v_float32x4 a = cv::v_load(p + k), b = cv::v_load(p + k + 4);
-        const cv::v_float32x4 da = a - a, db = b - b;
-        flags0 = flags0 | (da != da);
-        flags1 = flags1 | (db != db);
-    }
-    bad = cv::v_check_any(flags0 | flags1);
-#endif
-    for (; k < n; ++k)
-        bad = bad || !(p[k] - p[k] == 0.0f);
-    return !bad;
-}
-
-// The common case, a row without NaN/Inf: straight vector adds and maxima over the interleaved
-// values, no per-pixel work. This loop reads every source pixel and bounds the detection's cost.
-void accumulateFiniteRow(const float* p, int n, BlockRowAccumulator& a)
+// Sums and maxima of `scale` source rows, column by column, in registers: one pass over the
+// source and one store per value of the block row. NaN and ±Inf are not tested here: they
+// propagate into the sums (not always into the maxima), and the blocks they reach are redone
+// pixel by pixel. This loop reads
+// every source pixel and bounds the cost of the whole detection.
+void accumulateRows(const float* const* rows, int scale, int n, BlockRowAccumulator& a)
 {
     float* sum = a.sum.data();
     float* mx = a.max.data();
     int k = 0;
 #if CV_SIMD128
-    const cv::v_float32x4 zero = cv::v_setzero_f32();
     for (; k + 4 <= n; k += 4) {
-        const cv::v_float32x4 v = cv::v_max(cv::v_load(p + k), zero);
-        cv::v_store(sum + k, cv::v_load(sum + k) + v);
-        cv::v_store(mx + k, cv::v_max(cv::v_load(mx + k), v));
+        cv::v_float32x4 s = cv::v_load(rows[0] + k);
+        cv::v_float32x4 m = s;
+        for (int dy = 1; dy < scale; ++dy) {
+            const cv::v_float32x4 v = cv::v_load(rows[dy] + k);
+            s = s + v;
+            m = cv::v_max(m, v); // NaN may be lost here; the sum keeps it
+        }
+        cv::v_store(sum + k, s);
+        cv::v_store(mx + k, m);
     }
 #endif
     for (; k < n; ++k) {
-        const float v = std::max(p[k], 0.0f);
-        sum[k] += v;
-        mx[k] = std::max(mx[k], v);
+        float s = rows[0][k], m = s;
+        for (int dy = 1; dy < scale; ++dy) {
+            s += rows[dy][k];
+            m = std::max(m, rows[dy][k]);
+        }
+        sum[k] = s;
+        mx[k] = m;
     }
 }
 
-// A row with NaN/Inf somewhere: pixel by pixel, dropping (and counting) the bad pixels.
-void accumulateRowSkippingNonFinite(const float* p, int columns, BlockRowAccumulator& a)
+bool finite(float x) { return x - x == 0.0f; }
+
+// A block that holds NaN/Inf, pixel by pixel: bad pixels are dropped and counted.
+int measureBlockSkippingNonFinite(const cv::Mat& rgb, int bx, int by, int scale, float mean[3], float peak[3])
 {
-    for (int i = 0; i < columns; ++i) {
-        const float* q = p + 3 * i;
-        const float s = q[0] + q[1] + q[2];
-        if (!(s - s == 0.0f)) {
-            ++a.invalid[static_cast<std::size_t>(i)];
-            continue;
+    double s[3] = {0.0, 0.0, 0.0};
+    int invalid = 0;
+    peak[0] = peak[1] = peak[2] = 0.0f;
+    for (int dy = 0; dy < scale; ++dy) {
+        const float* p = rgb.ptr<float>(by * scale + dy) + 3 * bx * scale;
+        for (int dx = 0; dx < scale; ++dx, p += 3) {
+            if (!finite(p[0] + p[1] + p[2])) {
+                ++invalid;
+                continue;
+            }
+            for (int c = 0; c < 3; ++c) {
+                s[c] += p[c];
+                peak[c] = std::max(peak[c], p[c]);
+            }
         }
-        for (int c = 0; c < 3; ++c) {
-            const float v = std::max(q[c], 0.0f);
-            a.sum[static_cast<std::size_t>(3 * i + c)] += v;
-            a.max[static_cast<std::size_t>(3 * i + c)] = std::max(a.max[static_cast<std::size_t>(3 * i + c)], v);
+    }
+    const int valid = scale * scale - invalid;
+    for (int c = 0; c < 3; ++c)
+        mean[c] = valid > 0 ? static_cast<float>(s[c] / valid) : 0.0f;
+    return invalid;
+}
+
+// Block means and peaks of one block row from its column sums and maxima. The block width is a
+// template parameter for the usual scales so that the inner loops unroll.
+template <int kScale>
+long long finishBlockRowFixed(const cv::Mat& rgb, int by, int scale, const BlockRowAccumulator& acc,
+                              cv::Vec3f* mean, float* mean_y, float* peak_y, float& global_max)
+{
+    const int s_count = kScale > 0 ? kScale : scale;
+    const int ww = rgb.cols / s_count;
+    const float inv_count = 1.0f / static_cast<float>(s_count * s_count);
+    long long invalid = 0;
+    const float* sum = acc.sum.data();
+    const float* mx = acc.max.data();
+    for (int bx = 0; bx < ww; ++bx) {
+        const float* bs = sum + 3 * bx * s_count;
+        const float* bm = mx + 3 * bx * s_count;
+        float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, m0 = 0.0f, m1 = 0.0f, m2 = 0.0f;
+        for (int dx = 0; dx < 3 * s_count; dx += 3) {
+            s0 += bs[dx];
+            s1 += bs[dx + 1];
+            s2 += bs[dx + 2];
+            m0 = std::max(m0, bm[dx]);
+            m1 = std::max(m1, bm[dx + 1]);
+            m2 = std::max(m2, bm[dx + 2]);
         }
+        float block_mean[3] = {s0 * inv_count, s1 * inv_count, s2 * inv_count};
+        float m[3] = {m0, m1, m2};
+        if (!finite(s0 + s1 + s2))
+            invalid += measureBlockSkippingNonFinite(rgb, bx, by, s_count, block_mean, m);
+        // Negative values (ringing in some EXRs) average in; a block is never negative.
+        for (int c = 0; c < 3; ++c)
+            block_mean[c] = std::max(block_mean[c], 0.0f);
+        mean[bx] = {block_mean[0], block_mean[1], block_mean[2]};
+        mean_y[bx] = color::luminance(block_mean[0], block_mean[1], block_mean[2]);
+        // The luminance of the per-channel maxima: exact for one pixel, and for a block an
+        // upper bound that is reached when one pixel (a small light) holds all three maxima.
+        peak_y[bx] = color::luminance(m[0], m[1], m[2]);
+        global_max = std::max(global_max, peak_y[bx]);
+    }
+    return invalid;
+}
+
+long long finishBlockRow(const cv::Mat& rgb, int by, int scale, const BlockRowAccumulator& acc, cv::Vec3f* mean,
+                         float* mean_y, float* peak_y, float& global_max)
+{
+    switch (scale) {
+    case 1: return finishBlockRowFixed<1>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+    case 2: return finishBlockRowFixed<2>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+    case 4: return finishBlockRowFixed<4>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+    case 8: return finishBlockRowFixed<8>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+    default: return finishBlockRowFixed<0>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
     }
 }
 
@@ -106,43 +157,20 @@ void buildWorkingImage(const cv::Mat& rgb, int scale, WorkingImage& out)
     out.peak_luminance.create(wh, ww, CV_32F);
 
     thread_local BlockRowAccumulator acc;
+    thread_local std::vector<const float*> rows;
+    acc.resize(static_cast<std::size_t>(width));
+    rows.resize(static_cast<std::size_t>(scale));
     long long invalid_total = 0;
     float global_max = 0.0f;
     for (int by = 0; by < wh; ++by) {
-        acc.reset(static_cast<std::size_t>(width));
-        for (int dy = 0; dy < scale; ++dy) {
-            const float* p = rgb.ptr<float>(by * scale + dy);
-            if (rowIsFinite(p, 3 * width))
-                accumulateFiniteRow(p, 3 * width, acc);
-            else
-                accumulateRowSkippingNonFinite(p, width, acc);
-        }
+        for (int dy = 0; dy < scale; ++dy)
+            rows[static_cast<std::size_t>(dy)] = rgb.ptr<float>(by * scale + dy);
+        accumulateRows(rows.data(), scale, 3 * width, acc);
+
         auto* mean = out.mean_rgb.ptr<cv::Vec3f>(by);
         auto* mean_y = out.mean_luminance.ptr<float>(by);
         auto* peak_y = out.peak_luminance.ptr<float>(by);
-        const float* sum = acc.sum.data();
-        const float* mx = acc.max.data();
-        for (int bx = 0; bx < ww; ++bx) {
-            float s[3] = {0.0f, 0.0f, 0.0f}, m[3] = {0.0f, 0.0f, 0.0f};
-            int invalid = 0;
-            for (int dx = 0; dx < scale; ++dx) {
-                const int i = bx * scale + dx;
-                for (int c = 0; c < 3; ++c) {
-                    s[c] += sum[3 * i + c];
-                    m[c] = std::max(m[c], mx[3 * i + c]);
-                }
-                invalid += acc.invalid[static_cast<std::size_t>(i)];
-            }
-            const int valid = scale * scale - invalid;
-            const float inv = valid > 0 ? 1.0f / static_cast<float>(valid) : 0.0f;
-            mean[bx] = {s[0] * inv, s[1] * inv, s[2] * inv};
-            mean_y[bx] = color::luminance(mean[bx][0], mean[bx][1], mean[bx][2]);
-            // The luminance of the per-channel maxima: exact for one pixel, and for a block an
-            // upper bound that is reached when one pixel (a small light) holds all three maxima.
-            peak_y[bx] = color::luminance(m[0], m[1], m[2]);
-            global_max = std::max(global_max, peak_y[bx]);
-            invalid_total += invalid;
-        }
+        invalid_total += finishBlockRow(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
     }
     out.nonfinite = invalid_total;
     out.max_luminance = global_max;

@@ -19,7 +19,8 @@ struct WorkingImage {
 // is itself an exact equirectangular grid). working_width ≤ 0 means full resolution.
 int workingScale(int width, int height, int working_width);
 
-// Fills `out` (its buffers are reused when the size is unchanged). Negative values count as 0.
+// Fills `out` (its buffers are reused when the size is unchanged). Negative values average in,
+// and block means and peaks are clamped at 0.
 void buildWorkingImage(const cv::Mat& rgb, int scale, WorkingImage& out);
 
 } // namespace lumis

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything and runs every test (what CI runs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/build.sh
+ctest --test-dir build --output-on-failure -j"$(nproc)"
+# The benchmarks must keep running (their figures are in docs/, never asserted).
+build/bench/bench_lights --benchmark_filter='/1024/' --benchmark_min_time=0.01 > /dev/null
+echo "lumis: all tests passed"
