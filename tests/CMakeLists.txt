@@ -12,3 +12,9 @@ gtest_discover_tests(lumis_core_tests DISCOVERY_TIMEOUT 60)
 # The command-line front end, as users run it.
 add_test(NAME cli.lights_json COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis>
          -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_lights_cli.cmake)
+
+# Documentation snippets are compiled and run.
+add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)
+target_link_libraries(lights_usage PRIVATE lumis::core lumis_warnings)
+add_test(NAME docs.lights_usage COMMAND lights_usage ${LUMIS_DATA_DIR}/panoramas/two_lamps_warm_cool.exr)
+set_tests_properties(docs.lights_usage PROPERTIES PASS_REGULAR_EXPRESSION "towards \\(-0\\.58")

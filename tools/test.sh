@@ -5,5 +5,9 @@ cd "$(dirname "$0")/.."
 tools/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 # The benchmarks must keep running (their figures are in docs/, never asserted).
-build/bench/bench_lights --benchmark_filter='/1024/' --benchmark_min_time=0.01 > /dev/null
+if ! build/bench/bench_lights --benchmark_filter='/1024/' --benchmark_min_time=0.01 > build/bench_smoke.log 2>&1; then
+  cat build/bench_smoke.log >&2
+  echo "lumis: bench_lights failed" >&2
+  exit 1
+fi
 echo "lumis: all tests passed"

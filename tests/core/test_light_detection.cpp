@@ -74,6 +74,18 @@ struct AccuracyCase {
     Background background;
 };
 
+std::string accuracyCaseName(const ::testing::TestParamInfo<AccuracyCase>& param)
+{
+    const AccuracyCase& c = param.param;
+    const auto num = [](double v) {
+        const std::string s = std::to_string(std::lround(std::abs(v) * 10));
+        return v < 0 ? "m" + s : s;
+    };
+    static const char* const kNames[] = {"uniform", "noisy", "textured", "sky"};
+    return "az" + num(c.azimuth) + "_el" + num(c.elevation) + "_r" + num(c.radius) + "_" +
+           kNames[static_cast<int>(c.background)];
+}
+
 class DirectionAccuracy : public ::testing::TestWithParam<AccuracyCase> {};
 
 TEST_P(DirectionAccuracy, WithinATenthOfADegreeAt2048)
@@ -113,7 +125,8 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{110.0, 89.0, 1.0, Background::Uniform},
                       AccuracyCase{-30.0, -89.0, 3.0, Background::Textured},
                       AccuracyCase{0.0, 90.0, 2.0, Background::Noisy},        // exactly the zenith
-                      AccuracyCase{0.0, -90.0, 1.0, Background::Uniform}));   // exactly the nadir
+                      AccuracyCase{0.0, -90.0, 1.0, Background::Uniform}),    // exactly the nadir
+    accuracyCaseName);
 
 TEST(LightDetection, SeamLightIsFoundOnceWithTheRightDirection)
 {

@@ -41,6 +41,25 @@ void validate(const LightDetectionOptions& o)
     require(std::isfinite(o.thesis_blur_sigma) && o.thesis_blur_sigma > 0.0, "thesis_blur_sigma", "must be > 0");
 }
 
+namespace detail {
+
+LuminanceStatistics beginEstimate(const Panorama& pano, const LightDetectionOptions& opt, DetectionBuffers& b,
+                                  LightEstimate& est)
+{
+    est.width = pano.width();
+    est.height = pano.height();
+    buildWorkingImage(pano.rgb, workingScale(pano.width(), pano.height(), opt.working_width), b.work);
+    est.working_width = b.work.mean_rgb.cols;
+    est.nonfinite_pixels = b.work.nonfinite;
+    b.work_grid.resize(b.work.mean_rgb.cols, b.work.mean_rgb.rows);
+    const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
+    est.background_luminance = stats.median;
+    est.total_irradiance = stats.total_irradiance;
+    return stats;
+}
+
+} // namespace detail
+
 struct LightDetector::Buffers : detail::DetectionBuffers {};
 
 LightDetector::LightDetector() : buffers_(std::make_unique<Buffers>()) {}

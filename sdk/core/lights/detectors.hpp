@@ -37,6 +37,11 @@ struct DetectionBuffers {
     cv::Mat thesis_gray, thesis_blur, thesis_mask, thesis_region;
 };
 
+// Both modes start here: the working image, its grid and statistics, and the estimate's
+// bookkeeping fields (size, working width, NaN count, background, total irradiance).
+LuminanceStatistics beginEstimate(const Panorama& panorama, const LightDetectionOptions& options,
+                                  DetectionBuffers& buffers, LightEstimate& estimate);
+
 // Sphere mode, step 1: the prominent peaks above `threshold` whose region carries at least
 // `min_power` (or reaches `clip`), brightest first, each grown over the pixels above half its
 // peak (the light's core), then claiming its aperture; fills buffers.candidates.

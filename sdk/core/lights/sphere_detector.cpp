@@ -63,18 +63,8 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
                              DetectionBuffers& b)
 {
     LightEstimate est;
-    est.width = pano.width();
-    est.height = pano.height();
-
-    buildWorkingImage(pano.rgb, workingScale(pano.width(), pano.height(), opt.working_width), b.work);
-    est.working_width = b.work.mean_rgb.cols;
-    est.nonfinite_pixels = b.work.nonfinite;
-    b.work_grid.resize(b.work.mean_rgb.cols, b.work.mean_rgb.rows);
+    const LuminanceStatistics stats = beginEstimate(pano, opt, b, est);
     b.full_grid.resize(pano.width(), pano.height());
-
-    const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
-    est.background_luminance = stats.median;
-    est.total_irradiance = stats.total_irradiance;
     if (!(b.work.max_luminance > 0.0f))
         return est; // all black (or all invalid): no light
 

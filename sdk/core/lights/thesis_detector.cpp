@@ -56,17 +56,9 @@ LightEstimate detectAsThesis(const Panorama& pano, const LightDetectionOptions& 
                              DetectionBuffers& b)
 {
     LightEstimate est;
-    est.width = pano.width();
-    est.height = pano.height();
-    buildWorkingImage(pano.rgb, workingScale(pano.width(), pano.height(), opt.working_width), b.work);
+    const LuminanceStatistics stats = beginEstimate(pano, opt, b, est);
     const int w = b.work.mean_rgb.cols;
     const int h = b.work.mean_rgb.rows;
-    est.working_width = w;
-    est.nonfinite_pixels = b.work.nonfinite;
-    b.work_grid.resize(w, h);
-    const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
-    est.background_luminance = stats.median;
-    est.total_irradiance = stats.total_irradiance;
 
     toDisplayGray(b.work.mean_rgb, b.thesis_gray);
     cv::GaussianBlur(b.thesis_gray, b.thesis_blur, cv::Size(0, 0), opt.thesis_blur_sigma);
