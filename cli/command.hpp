@@ -5,5 +5,7 @@
 namespace lumis::cli {
 
 int lightsCommand(std::span<char* const> args);
+int cubemapCommand(std::span<char* const> args);
+int shCommand(std::span<char* const> args);
 
 } // namespace lumis::cli

@@ -1,5 +1,7 @@
 // `lumis lights PANO`: prints the detected lights as a table or as JSON (docs/lights.md).
+#include "cli_args.hpp"
 #include "command.hpp"
+#include "sh_json.hpp"
 
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
@@ -25,22 +27,7 @@ constexpr const char* kLightsUsage =
     "  --max-lights N         keep at most N lights (default 16)\n"
     "  --json                 print JSON instead of a table\n";
 
-int usage(const std::string& message)
-{
-    std::fprintf(stderr, "lumis lights: %s\n%s", message.c_str(), kLightsUsage);
-    return 2;
-}
-
-bool parseNumber(const std::string& text, double& value)
-{
-    try {
-        std::size_t used = 0;
-        value = std::stod(text, &used);
-        return used == text.size();
-    } catch (const std::exception&) {
-        return false;
-    }
-}
+int usage(const std::string& message) { return usageError("lights", message, kLightsUsage); }
 
 nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double load_ms)
 {
@@ -71,6 +58,8 @@ nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double loa
           {"total_irradiance", est.total_irradiance},
           {"candidates", est.candidates},
           {"nonfinite_pixels", est.nonfinite_pixels}}},
+        {"sh", shToJson(est.sh)},
+        {"ambient_sh", shToJson(est.ambient_sh)},
         {"timing_ms", {{"total", est.time_ms}, {"load", load_ms}}},
     };
 }

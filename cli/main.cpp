@@ -15,6 +15,10 @@ constexpr const char* kUsage =
     "commands:\n"
     "  lights PANO [--mode thesis|sphere] [--max-res W] [--json]\n"
     "         detect the light sources in an equirectangular panorama (EXR, HDR, PNG, JPEG)\n"
+    "  cubemap PANO --size N --out DIR [--cross]\n"
+    "         write the panorama as six cube-map faces\n"
+    "  sh PANO [--json]\n"
+    "         print the order-2 spherical-harmonic coefficients of the panorama\n"
     "run 'lumis COMMAND --help' for a command's options\n";
 
 } // namespace
@@ -29,6 +33,10 @@ int main(int argc, char** argv)
     try {
         if (std::strcmp(argv[1], "lights") == 0)
             return lumis::cli::lightsCommand(rest);
+        if (std::strcmp(argv[1], "cubemap") == 0)
+            return lumis::cli::cubemapCommand(rest);
+        if (std::strcmp(argv[1], "sh") == 0)
+            return lumis::cli::shCommand(rest);
         std::fprintf(stderr, "lumis: unknown command '%s'\n%s", argv[1], kUsage);
         return 2;
     } catch (const lumis::Error& e) {

@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 
 file(GLOB LUMIS_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(lumis_core_tests ${LUMIS_CORE_TESTS})
+find_package(nlohmann_json REQUIRED)
 target_link_libraries(lumis_core_tests PRIVATE lumis::core lumis_test_support GTest::gtest_main
-                      opencv_imgcodecs lumis_warnings)
+                      opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json lumis_warnings)
 target_compile_definitions(lumis_core_tests PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}")
 
 include(GoogleTest)

@@ -2,13 +2,16 @@
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(glm REQUIRED)
 
+# environment/ is being written; list what exists (made explicit once complete).
+file(GLOB LUMIS_CORE_ENVIRONMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/environment/*.cpp)
 add_library(lumis_core
+  ${LUMIS_CORE_ENVIRONMENT_SOURCES}
   image/panorama.cpp
   image/image_io.cpp
   sphere/equirect_grid.cpp
   sphere/spherical_cap.cpp
   lights/detect_incident_lights.cpp
-  lights/working_image.cpp
+  image/working_image.cpp
   lights/background_statistics.cpp
   lights/candidate_regions.cpp
   lights/aperture_photometry.cpp

@@ -28,7 +28,7 @@ float median(std::vector<float>& v)
 } // namespace
 
 Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionBuffers& b,
-                       CandidateShape& shape)
+                       CandidateShape& shape, SphericalHarmonics& excess_sh)
 {
     const WorkingImage& work = b.work;
     const int ww = work.mean_rgb.cols;
@@ -56,6 +56,7 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
                                          static_cast<float>(bg.b));
 
     // Aperture, full resolution: pixels not owned by another candidate.
+    excess_sh = {};
     const int w = pano.width();
     sphericalCapSpans(b.full_grid, c.centre, c.aperture, b.spans);
     b.aperture_index.clear();
@@ -72,7 +73,9 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
             return; // NaN/Inf: ignored (counted by the working pass)
         const float r = std::max(p[0], 0.0f), g = std::max(p[1], 0.0f), bl = std::max(p[2], 0.0f);
         const float y = color::luminance(r, g, bl);
-        excess += (glm::dvec3(r, g, bl) - bg) * b.full_grid.solidAngle(j);
+        const glm::dvec3 pixel_excess = glm::dvec3(r, g, bl) - bg;
+        excess += pixel_excess * b.full_grid.solidAngle(j);
+        addToSh(excess_sh, b.full_grid.direction(i, j), pixel_excess, b.full_grid.solidAngle(j));
         peak = std::max(peak, y);
         b.aperture_index.push_back(j * w + i);
         b.aperture_luminance.push_back(y);

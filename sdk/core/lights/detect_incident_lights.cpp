@@ -55,6 +55,9 @@ LuminanceStatistics beginEstimate(const Panorama& pano, const LightDetectionOpti
     const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
     est.background_luminance = stats.median;
     est.total_irradiance = stats.total_irradiance;
+    // Order-2 harmonics need little resolution: the working image, reduced further.
+    est.sh = projectToSh(b.work.mean_rgb, ShProjectionOptions{256});
+    est.ambient_sh = est.sh;
     return stats;
 }
 

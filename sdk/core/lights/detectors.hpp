@@ -2,7 +2,7 @@
 // Internal: the two detection modes and the buffers they keep between frames.
 #include "core/lights/background_statistics.hpp"
 #include "core/lights/detect_incident_lights.hpp"
-#include "core/lights/working_image.hpp"
+#include "core/image/working_image.hpp"
 #include "core/sphere/equirect_grid.hpp"
 #include "core/sphere/spherical_cap.hpp"
 
@@ -59,9 +59,10 @@ struct CandidateShape {
 };
 
 // Sphere mode, step 2: measures a candidate on the full-resolution pixels of its aperture, with
-// the background taken from a ring around it.
+// the background taken from a ring around it. `excess_sh` receives the SH projection of the
+// aperture's excess over that background (what removing the light takes out of the map).
 Light measureCandidate(const Panorama& panorama, const LightCandidate& candidate,
-                       DetectionBuffers& buffers, CandidateShape& shape);
+                       DetectionBuffers& buffers, CandidateShape& shape, SphericalHarmonics& excess_sh);
 
 LightEstimate detectOnSphere(const Panorama& panorama, const LightDetectionOptions& options,
                              DetectionBuffers& buffers);

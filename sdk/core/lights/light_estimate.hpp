@@ -1,5 +1,7 @@
 #pragma once
 // What light detection returns: the real light sources seen in a radiance map.
+#include "core/environment/spherical_harmonics.hpp"
+
 #include <glm/vec3.hpp>
 
 #include <vector>
@@ -37,6 +39,12 @@ struct LightEstimate {
     long long nonfinite_pixels = 0;  // NaN/Inf pixels, ignored
     int candidates = 0;              // regions measured before the contrast/shape/power/merge rules
     double time_ms = 0;              // wall time of the whole detection
+
+    // Order-2 radiance SH of the whole map, and of the map with the reported lights removed
+    // (their pixels replaced by the background around them): a renderer that adds the lights
+    // as direct lights uses ambient_sh for the rest, so their energy is not counted twice.
+    SphericalHarmonics sh;
+    SphericalHarmonics ambient_sh;
 };
 
 } // namespace lumis

@@ -24,7 +24,7 @@ double angleBetween(const glm::dvec3& a, const glm::dvec3& b)
 
 // Lights whose discs are closer than `merge_angle` become one light: irradiance and area add,
 // the direction is the irradiance-weighted mean.
-void mergeCloseLights(std::vector<Light>& lights, double merge_angle)
+void mergeCloseLights(std::vector<Light>& lights, std::vector<SphericalHarmonics>& excess_sh, double merge_angle)
 {
     bool merged = true;
     while (merged) {
@@ -44,17 +44,31 @@ void mergeCloseLights(std::vector<Light>& lights, double merge_angle)
                 x.solid_angle_sr = area;
                 x.saturated = x.saturated || y.saturated;
                 completeLight(x);
+                excess_sh[a] += excess_sh[c];
                 lights.erase(lights.begin() + static_cast<std::ptrdiff_t>(c));
+                excess_sh.erase(excess_sh.begin() + static_cast<std::ptrdiff_t>(c));
                 merged = true;
             }
         }
     }
 }
 
-void sortByIrradiance(std::vector<Light>& lights)
+// Sorts the lights (and their SH, kept alongside) strongest first.
+void sortByIrradiance(std::vector<Light>& lights, std::vector<SphericalHarmonics>& excess_sh)
 {
-    std::stable_sort(lights.begin(), lights.end(),
-                     [](const Light& a, const Light& b) { return a.irradiance > b.irradiance; });
+    std::vector<std::size_t> order(lights.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return lights[a].irradiance > lights[b].irradiance; });
+    std::vector<Light> sorted_lights;
+    std::vector<SphericalHarmonics> sorted_sh;
+    for (const std::size_t k : order) {
+        sorted_lights.push_back(lights[k]);
+        sorted_sh.push_back(excess_sh[k]);
+    }
+    lights = std::move(sorted_lights);
+    excess_sh = std::move(sorted_sh);
 }
 
 } // namespace
@@ -85,11 +99,13 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
                                                     [](const LightCandidate& c) { return !c.skirt; }));
 
     std::vector<Light> lights;
+    std::vector<SphericalHarmonics> excess_sh;
     for (const LightCandidate& c : b.candidates) {
         if (c.skirt)
             continue;
         CandidateShape shape;
-        Light light = measureCandidate(pano, c, b, shape);
+        SphericalHarmonics sh;
+        Light light = measureCandidate(pano, c, b, shape, sh);
         const double needed = light.saturated ? opt.min_contrast_saturated : opt.min_contrast;
         // An unresolved light (a few pixels) has no measurable profile: contrast alone decides.
         const bool resolved = shape.core_pixels > kUnresolvedCorePixels;
@@ -99,20 +115,33 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
         const bool sharp = !resolved || light.saturated || shape.flatness >= opt.min_flatness ||
                            shape.contrast >= opt.strong_contrast;
         const bool big_enough = !light.saturated || shape.core_pixels >= kMinSaturatedCorePixels;
-        if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough)
+        if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough) {
             lights.push_back(light);
+            excess_sh.push_back(sh);
+        }
     }
-    sortByIrradiance(lights);
-    mergeCloseLights(lights, equirect::radians(opt.merge_angle_deg));
+    sortByIrradiance(lights, excess_sh);
+    mergeCloseLights(lights, excess_sh, equirect::radians(opt.merge_angle_deg));
 
     // A clipped light's power is unknown (its radiance is a lower bound), so the power rule
     // cannot judge it: clipped lights are kept (docs/lights.md discusses what that costs in LDR).
-    std::erase_if(lights, [min_power](const Light& l) { return !l.saturated && l.irradiance < min_power; });
-    sortByIrradiance(lights);
-    if (static_cast<int>(lights.size()) > opt.max_lights)
+    for (std::size_t k = lights.size(); k-- > 0;) {
+        if (!lights[k].saturated && lights[k].irradiance < min_power) {
+            lights.erase(lights.begin() + static_cast<std::ptrdiff_t>(k));
+            excess_sh.erase(excess_sh.begin() + static_cast<std::ptrdiff_t>(k));
+        }
+    }
+    sortByIrradiance(lights, excess_sh);
+    if (static_cast<int>(lights.size()) > opt.max_lights) {
         lights.resize(static_cast<std::size_t>(opt.max_lights));
+        excess_sh.resize(static_cast<std::size_t>(opt.max_lights));
+    }
     for (Light& l : lights)
         l.relative_intensity = stats.mean > 0.0 ? l.intensity / stats.mean : 0.0;
+    // The ambient: the map without the lights that are reported (the others stay in it).
+    est.ambient_sh = est.sh;
+    for (const SphericalHarmonics& sh : excess_sh)
+        est.ambient_sh -= sh;
     est.lights = std::move(lights);
     return est;
 }

@@ -1,4 +1,4 @@
-#include "core/lights/working_image.hpp"
+#include "core/image/working_image.hpp"
 
 #include "core/image/color.hpp"
 
