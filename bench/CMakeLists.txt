@@ -7,3 +7,7 @@ target_link_libraries(bench_lights PRIVATE lumis::core lumis_test_support benchm
 add_executable(lights_report lights_report.cpp)
 target_link_libraries(lights_report PRIVATE lumis::core lumis_test_support opencv_core lumis_warnings)
 target_compile_definitions(lights_report PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}")
+
+add_executable(bench_environment bench_environment.cpp)
+target_link_libraries(bench_environment PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core
+                      opencv_imgproc lumis_warnings)

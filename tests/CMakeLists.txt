@@ -19,3 +19,5 @@ add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp
 target_link_libraries(lights_usage PRIVATE lumis::core lumis_warnings)
 add_test(NAME docs.lights_usage COMMAND lights_usage ${LUMIS_DATA_DIR}/panoramas/two_lamps_warm_cool.exr)
 set_tests_properties(docs.lights_usage PROPERTIES PASS_REGULAR_EXPRESSION "towards \\(-0\\.58")
+add_test(NAME cli.environment COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DDATA=${LUMIS_DATA_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_environment -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_environment_cli.cmake)

@@ -7,7 +7,6 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -32,16 +31,12 @@ void CubeMapBuilder::prepare(int width, int height, int size)
     width_ = width;
     height_ = height;
     size_ = size;
-    const std::size_t texels = 6 * static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
     const std::size_t per_face = static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
+    const std::size_t texels = kCubeFaces * per_face;
 
     // Every source pixel centre goes to the texel it falls in; runs along a row become spans.
     EquirectGrid grid(width, height);
-    struct RawSpan {
-        std::int32_t texel;
-        Span span;
-    };
-    std::vector<RawSpan> raw;
+    std::vector<Span> raw;
     std::vector<std::int32_t> pixel_count(texels, 0);
     for (int j = 0; j < height; ++j) {
         const auto weight = static_cast<float>(grid.solidAngle(j));
@@ -54,133 +49,150 @@ void CubeMapBuilder::prepare(int width, int height, int size)
             const auto texel = static_cast<std::int32_t>(static_cast<std::size_t>(face) * per_face +
                                                          static_cast<std::size_t>(r * size + c));
             ++pixel_count[static_cast<std::size_t>(texel)];
-            if (texel == current) {
-                ++raw.back().span.count;
+            if (texel == current && raw.back().count < 32767) {
+                ++raw.back().count;
             } else {
-                raw.push_back({texel, {j * width + i, 1, 0, weight}});
+                raw.push_back({j * width + i, 1, static_cast<std::int16_t>(face), texel, weight});
                 current = texel;
             }
         }
     }
 
-    // Keep the spans of texels coarser than the source (the others become bilinear taps),
-    // grouped by face and in source order within a face, so that a face streams through the
-    // source rows it covers.
-    span_begin_.fill(0);
-    for (const RawSpan& r : raw)
-        if (pixel_count[static_cast<std::size_t>(r.texel)] >= 2)
-            ++span_begin_[static_cast<std::size_t>(r.texel) / per_face + 1];
-    for (int f = 0; f < kCubeFaces; ++f)
-        span_begin_[static_cast<std::size_t>(f) + 1] += span_begin_[static_cast<std::size_t>(f)];
-    spans_.resize(static_cast<std::size_t>(span_begin_[kCubeFaces]));
-    std::array<std::int32_t, kCubeFaces> fill{};
-    std::copy(span_begin_.begin(), span_begin_.end() - 1, fill.begin());
+    // Keep the spans of texels coarser than the source (two pixels or more), in source order,
+    // so that a frame streams through the source once; the other texels become bilinear taps.
+    spans_.clear();
     inverse_weight_.assign(texels, 0.0f);
     std::vector<double> weight_sum(texels, 0.0);
-    for (const RawSpan& r : raw) {
-        const auto t = static_cast<std::size_t>(r.texel);
+    for (const Span& span : raw) {
+        const auto t = static_cast<std::size_t>(span.texel);
         if (pixel_count[t] < 2)
             continue;
-        Span span = r.span;
-        span.texel = static_cast<std::int32_t>(t % per_face);
-        spans_[static_cast<std::size_t>(fill[t / per_face]++)] = span;
-        weight_sum[t] += static_cast<double>(r.span.weight) * r.span.count;
+        spans_.push_back(span);
+        weight_sum[t] += static_cast<double>(span.weight) * span.count;
     }
+    bilinear_.clear();
     for (int face = 0; face < kCubeFaces; ++face) {
-        cv::Mat map_x(size, size, CV_32F), map_y(size, size, CV_32F);
-        bool has_bilinear = false;
+        bilinear_begin_[static_cast<std::size_t>(face)] = static_cast<std::int32_t>(bilinear_.size());
         for (int r = 0; r < size; ++r) {
             for (int c = 0; c < size; ++c) {
                 const std::size_t t = static_cast<std::size_t>(face) * per_face + static_cast<std::size_t>(r * size + c);
-                if (pixel_count[t] >= 2)
+                if (pixel_count[t] >= 2) {
                     inverse_weight_[t] = static_cast<float>(1.0 / weight_sum[t]);
-                else
-                    has_bilinear = true;
+                    continue;
+                }
                 const glm::dvec3 d = cubeToWorld(cubeFaceDirection(static_cast<CubeFace>(face), (c + 0.5) / size,
                                                                    (r + 0.5) / size));
                 const glm::dvec2 uv = equirect::uvFromDirection(d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
-                // Columns wrap across the seam (BORDER_WRAP); rows clamp at the poles.
-                map_x.at<float>(r, c) = static_cast<float>(uv.x * width - 0.5);
-                map_y.at<float>(r, c) = static_cast<float>(std::clamp(uv.y * height - 0.5, 0.0, height - 1.0));
+                const double x = uv.x * width - 0.5;
+                const double y = std::clamp(uv.y * height - 0.5, 0.0, height - 1.0);
+                const int x0 = static_cast<int>(std::floor(x));
+                const int y0 = std::min(static_cast<int>(y), height - 1);
+                const int col = (x0 % width + width) % width;
+                BilinearTap tap;
+                tap.texel = r * size + c;
+                tap.top_left = y0 * width + col;
+                tap.right = col == width - 1 ? 1 - width : 1; // wraps across the seam
+                tap.down = y0 == height - 1 ? 0 : width;      // clamps at the pole
+                tap.fx = static_cast<float>(x - x0);
+                tap.fy = static_cast<float>(y - y0);
+                bilinear_.push_back(tap);
             }
         }
-        face_has_bilinear_[static_cast<std::size_t>(face)] = has_bilinear;
-        if (has_bilinear)
-            cv::convertMaps(map_x, map_y, remap_xy_[static_cast<std::size_t>(face)],
-                            remap_fraction_[static_cast<std::size_t>(face)], CV_16SC2);
     }
+    bilinear_begin_[kCubeFaces] = static_cast<std::int32_t>(bilinear_.size());
 }
 
-void CubeMapBuilder::averageFiniteOnly(const cv::Vec3f* src, int face, std::vector<cv::Vec3f>& linear) const
+// One streaming pass over the source: each run of pixels is added to its texel. Stripes of
+// spans (bands of rows) run in parallel, each into its own sums.
+void CubeMapBuilder::accumulate(const Panorama& pano, const std::array<bool, kCubeFaces>& faces)
+{
+    const std::size_t texels = inverse_weight_.size();
+    const int stripes = std::clamp(cv::getNumThreads(), 1, 8);
+    sums_.resize(static_cast<std::size_t>(stripes));
+    const auto* src = pano.rgb.ptr<cv::Vec3f>(0);
+    const std::size_t n = spans_.size();
+    cv::parallel_for_(cv::Range(0, stripes), [&](const cv::Range& range) {
+        for (int stripe = range.start; stripe < range.end; ++stripe) {
+            std::vector<cv::Vec3f>& sum = sums_[static_cast<std::size_t>(stripe)];
+            sum.assign(texels, cv::Vec3f(0.0f, 0.0f, 0.0f));
+            const std::size_t begin = n * static_cast<std::size_t>(stripe) / static_cast<std::size_t>(stripes);
+            const std::size_t end = n * static_cast<std::size_t>(stripe + 1) / static_cast<std::size_t>(stripes);
+            for (std::size_t k = begin; k < end; ++k) {
+                const Span& span = spans_[k];
+                if (!faces[static_cast<std::size_t>(span.face)])
+                    continue;
+                const cv::Vec3f* p = src + span.start;
+                float r = 0.0f, g = 0.0f, b = 0.0f;
+                for (int q = 0; q < span.count; ++q) {
+                    r += p[q][0];
+                    g += p[q][1];
+                    b += p[q][2];
+                }
+                cv::Vec3f& acc = sum[static_cast<std::size_t>(span.texel)];
+                acc[0] += span.weight * r;
+                acc[1] += span.weight * g;
+                acc[2] += span.weight * b;
+            }
+        }
+    }, stripes);
+}
+
+void CubeMapBuilder::averageFiniteOnly(const cv::Vec3f* src, int face, cv::Vec3f* linear) const
 {
     const std::size_t per_face = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
+    const std::size_t first = static_cast<std::size_t>(face) * per_face;
     std::vector<double> acc(3 * per_face, 0.0), weight(per_face, 0.0);
-    for (std::int32_t k = span_begin_[static_cast<std::size_t>(face)]; k < span_begin_[static_cast<std::size_t>(face) + 1];
-         ++k) {
-        const Span& span = spans_[static_cast<std::size_t>(k)];
-        const auto t = static_cast<std::size_t>(span.texel);
+    for (const Span& span : spans_) {
+        if (span.face != face)
+            continue;
+        const std::size_t t = static_cast<std::size_t>(span.texel) - first;
         for (int q = 0; q < span.count; ++q) {
             const cv::Vec3f& p = src[span.start + q];
             if (!finite(p[0] + p[1] + p[2]))
                 continue;
-            for (std::size_t c = 0; c < 3; ++c)
-                acc[3 * t + c] += static_cast<double>(span.weight) * p[static_cast<int>(c)];
+            for (int c = 0; c < 3; ++c)
+                acc[3 * t + static_cast<std::size_t>(c)] += static_cast<double>(span.weight) * p[c];
             weight[t] += span.weight;
         }
     }
     for (std::size_t t = 0; t < per_face; ++t) {
-        if (inverse_weight_[static_cast<std::size_t>(face) * per_face + t] == 0.0f)
+        if (inverse_weight_[first + t] == 0.0f)
             continue; // a bilinear texel
-        for (std::size_t c = 0; c < 3; ++c)
-            linear[t][static_cast<int>(c)] = weight[t] > 0.0 ? static_cast<float>(acc[3 * t + c] / weight[t]) : 0.0f;
+        for (int c = 0; c < 3; ++c)
+            linear[t][c] = weight[t] > 0.0 ? static_cast<float>(acc[3 * t + static_cast<std::size_t>(c)] / weight[t]) : 0.0f;
     }
 }
 
-void CubeMapBuilder::buildFace(const Panorama& pano, int face, CubeMapFormat format, cv::Mat& out) const
+void CubeMapBuilder::finishFace(const Panorama& pano, int face, CubeMapFormat format, cv::Mat& out)
 {
     const int n = size_;
     const std::size_t per_face = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+    const std::size_t first = static_cast<std::size_t>(face) * per_face;
     const auto* src = pano.rgb.ptr<cv::Vec3f>(0);
     thread_local std::vector<cv::Vec3f> linear;
     linear.resize(per_face);
 
-    // Area-averaged texels: stream through the face's spans in source order, adding each run of
-    // pixels to its texel.
-    std::fill(linear.begin(), linear.end(), cv::Vec3f(0.0f, 0.0f, 0.0f));
-    for (std::int32_t k = span_begin_[static_cast<std::size_t>(face)]; k < span_begin_[static_cast<std::size_t>(face) + 1];
-         ++k) {
-        const Span& span = spans_[static_cast<std::size_t>(k)];
-        const cv::Vec3f* p = src + span.start;
-        float sr = 0.0f, sg = 0.0f, sb = 0.0f;
-        for (int q = 0; q < span.count; ++q) {
-            sr += p[q][0];
-            sg += p[q][1];
-            sb += p[q][2];
-        }
-        cv::Vec3f& acc = linear[static_cast<std::size_t>(span.texel)];
-        acc[0] += span.weight * sr;
-        acc[1] += span.weight * sg;
-        acc[2] += span.weight * sb;
-    }
+    // Area-averaged texels: the stripes' sums over the solid angle of the texel's pixels.
     bool nonfinite = false;
     for (std::size_t k = 0; k < per_face; ++k) {
-        const float inv = inverse_weight_[static_cast<std::size_t>(face) * per_face + k];
-        linear[k] *= inv;
+        cv::Vec3f v = sums_[0][first + k];
+        for (std::size_t stripe = 1; stripe < sums_.size(); ++stripe)
+            v += sums_[stripe][first + k];
+        linear[k] = v * inverse_weight_[first + k];
         nonfinite = nonfinite || !finite(linear[k][0] + linear[k][1] + linear[k][2]);
     }
     if (nonfinite)
-        averageFiniteOnly(src, face, linear); // NaN/Inf in the source: rare, done slowly
+        averageFiniteOnly(src, face, linear.data()); // NaN/Inf in the source: rare, done slowly
+
     // Bilinear texels (the face is finer than the source there).
-    if (face_has_bilinear_[static_cast<std::size_t>(face)]) {
-        thread_local cv::Mat looked_up;
-        cv::remap(pano.rgb, looked_up, remap_xy_[static_cast<std::size_t>(face)],
-                  remap_fraction_[static_cast<std::size_t>(face)], cv::INTER_LINEAR, cv::BORDER_WRAP);
-        const auto* l = looked_up.ptr<cv::Vec3f>(0);
-        for (std::size_t k = 0; k < per_face; ++k) {
-            if (inverse_weight_[static_cast<std::size_t>(face) * per_face + k] != 0.0f)
-                continue;
-            linear[k] = finite(l[k][0] + l[k][1] + l[k][2]) ? l[k] : cv::Vec3f(0.0f, 0.0f, 0.0f);
-        }
+    for (std::int32_t k = bilinear_begin_[static_cast<std::size_t>(face)];
+         k < bilinear_begin_[static_cast<std::size_t>(face) + 1]; ++k) {
+        const BilinearTap& tap = bilinear_[static_cast<std::size_t>(k)];
+        const cv::Vec3f* p = src + tap.top_left;
+        const cv::Vec3f top = p[0] * (1.0f - tap.fx) + p[tap.right] * tap.fx;
+        const cv::Vec3f bottom = p[tap.down] * (1.0f - tap.fx) + p[tap.down + tap.right] * tap.fx;
+        const cv::Vec3f v = top * (1.0f - tap.fy) + bottom * tap.fy;
+        linear[static_cast<std::size_t>(tap.texel)] = finite(v[0] + v[1] + v[2]) ? v : cv::Vec3f(0.0f, 0.0f, 0.0f);
     }
 
     if (format == CubeMapFormat::Float) {
@@ -215,14 +227,18 @@ void CubeMapBuilder::buildFaces(const Panorama& pano, int size, CubeMapFormat fo
     for (const cv::Mat& f : cube.faces)
         all = all || f.type() != type || f.rows != size;
     cube.size = size;
+    std::array<bool, kCubeFaces> wanted{};
     std::vector<int> todo;
-    for (int f = 0; f < kCubeFaces; ++f)
-        if (all || faces[static_cast<std::size_t>(f)])
+    for (int f = 0; f < kCubeFaces; ++f) {
+        wanted[static_cast<std::size_t>(f)] = all || faces[static_cast<std::size_t>(f)];
+        if (wanted[static_cast<std::size_t>(f)])
             todo.push_back(f);
+    }
+    accumulate(pano, wanted);
     cv::parallel_for_(cv::Range(0, static_cast<int>(todo.size())), [&](const cv::Range& range) {
         for (int k = range.start; k < range.end; ++k) {
             const int f = todo[static_cast<std::size_t>(k)];
-            buildFace(pano, f, format, cube.faces[static_cast<std::size_t>(f)]);
+            finishFace(pano, f, format, cube.faces[static_cast<std::size_t>(f)]);
         }
     });
 }

@@ -31,22 +31,29 @@ public:
 private:
     struct Span {
         std::int32_t start; // first source pixel (row · width + column)
-        std::int32_t count; // consecutive pixels of that row in the texel
-        std::int32_t texel; // within its face
+        std::int16_t count; // consecutive pixels of that row in the texel
+        std::int16_t face;
+        std::int32_t texel; // index over all faces (face · N² + row · N + column)
         float weight;       // their row's solid angle
     };
+    struct BilinearTap {
+        std::int32_t texel;    // within its face
+        std::int32_t top_left; // source pixel index of the tap's top-left pixel
+        std::int32_t right;    // offset to the right neighbour (1, or 1 − width across the seam)
+        std::int32_t down;     // offset to the row below (width, or 0 on the last row)
+        float fx, fy;
+    };
     void prepare(int width, int height, int size);
-    void buildFace(const Panorama& panorama, int face, CubeMapFormat format, cv::Mat& out) const;
-    void averageFiniteOnly(const cv::Vec3f* source, int face, std::vector<cv::Vec3f>& linear) const;
+    void accumulate(const Panorama& panorama, const std::array<bool, kCubeFaces>& faces);
+    void finishFace(const Panorama& panorama, int face, CubeMapFormat format, cv::Mat& out);
+    void averageFiniteOnly(const cv::Vec3f* source, int face, cv::Vec3f* linear) const;
 
     int width_ = 0, height_ = 0, size_ = 0;
-    std::vector<Span> spans_;                 // grouped by face, in source order within a face
-    std::array<std::int32_t, kCubeFaces + 1> span_begin_{};
-    std::vector<float> inverse_weight_;       // per texel: 1 / Σ weight of its pixels (0: bilinear)
-    // Texels finer than the source: bilinear lookups done by cv::remap with fixed-point maps
-    // (per face, for every texel; the area-averaged texels then overwrite theirs).
-    std::array<cv::Mat, kCubeFaces> remap_xy_, remap_fraction_;
-    std::array<bool, kCubeFaces> face_has_bilinear_{};
+    std::vector<Span> spans_;                   // in source order: one streaming pass per frame
+    std::vector<std::vector<cv::Vec3f>> sums_;  // per worker stripe: Σ weight · pixel per texel
+    std::vector<float> inverse_weight_;         // per texel: 1 / Σ weight of its pixels (0: bilinear)
+    std::vector<BilinearTap> bilinear_;         // texels finer than the source, grouped by face
+    std::array<std::int32_t, kCubeFaces + 1> bilinear_begin_{};
 };
 
 } // namespace lumis

@@ -1,7 +1,7 @@
 #include "core/environment/spherical_harmonics.hpp"
 
 #include "core/error.hpp"
-#include "core/image/working_image.hpp"
+#include "core/image/working_image.hpp" // workingScale
 #include "core/sphere/equirect.hpp"
 
 #include <opencv2/core.hpp>
@@ -202,6 +202,19 @@ RowSums rowSumsGeneric(const float* row, const ProjectionTables& t)
 
 bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x + v.y + v.z); }
 
+// Zeroes the pixels whose r + g + b is not finite (the rule WorkingImage uses) and counts them.
+long long zeroNonFinite(std::vector<float>& rgb)
+{
+    long long bad = 0;
+    for (std::size_t p = 0; p < rgb.size(); p += 3) {
+        if (!std::isfinite(rgb[p] + rgb[p + 1] + rgb[p + 2])) {
+            rgb[p] = rgb[p + 1] = rgb[p + 2] = 0.0f;
+            ++bad;
+        }
+    }
+    return bad;
+}
+
 // The projection of a CV_32FC3 grid, every pixel. A row with NaN/Inf (its double sum is then not
 // finite, so clean rows cost nothing extra) is redone from a copy with those pixels set to 0.
 SphericalHarmonics projectGrid(const cv::Mat& rgb, long long& nonfinite)
@@ -215,12 +228,7 @@ SphericalHarmonics projectGrid(const cv::Mat& rgb, long long& nonfinite)
         RowSums r = sums(row, t);
         if (!isFinite(r.sum)) {
             clean.assign(row, row + 3 * rgb.cols);
-            for (std::size_t p = 0; p < clean.size(); p += 3) {
-                if (!std::isfinite(clean[p] + clean[p + 1] + clean[p + 2])) { // same rule as WorkingImage
-                    clean[p] = clean[p + 1] = clean[p + 2] = 0.0f;
-                    ++nonfinite;
-                }
-            }
+            nonfinite += zeroNonFinite(clean);
             r = sums(clean.data(), t);
         }
         const RowWeights& w = t.rows[static_cast<std::size_t>(j)];
@@ -241,31 +249,55 @@ SphericalHarmonics projectGrid(const cv::Mat& rgb, long long& nonfinite)
     return sh;
 }
 
-// WorkingImage averages a block over its finite pixels; here NaN/Inf pixels count as black, as
-// at full resolution, so blocks that held some are scaled by (finite pixels) / (all pixels).
-void countNonFiniteAsBlack(const cv::Mat& rgb, WorkingImage& work)
+// The working copy for max_width: s × s blocks averaged with each source row weighted by its
+// solid angle, so a block holds the mean radiance over its footprint and keeps the flux.
+// (WorkingImage's block means weight rows equally, which near the poles, where a block's rows
+// differ most in solid angle, multiplies a small light's flux by up to 2.8 at the zenith.)
+// NaN/Inf pixels count as black, as at full resolution.
+long long blockAverage(const cv::Mat& rgb, int s, const ProjectionTables& source, cv::Mat& out)
 {
-    const int s = work.scale;
-    const int ww = work.mean_rgb.cols;
-    std::vector<int> bad(static_cast<std::size_t>(ww));
-    for (int by = 0; by < work.mean_rgb.rows; ++by) {
-        std::fill(bad.begin(), bad.end(), 0);
-        int row_bad = 0;
-        for (int dy = 0; dy < s; ++dy) {
-            const float* p = rgb.ptr<float>(by * s + dy);
-            for (int i = 0; i < rgb.cols; ++i, p += 3) {
-                if (!std::isfinite(p[0] + p[1] + p[2])) {
-                    ++bad[static_cast<std::size_t>(i / s)];
-                    ++row_bad;
+    const int n = 3 * rgb.cols;
+    out.create(rgb.rows / s, rgb.cols / s, CV_32FC3);
+    thread_local std::vector<float> sum, clean;
+    sum.resize(static_cast<std::size_t>(n));
+    long long bad = 0;
+    for (int by = 0; by < out.rows; ++by) {
+        double total = 0.0;
+        for (int dy = 0; dy < s; ++dy)
+            total += source.rows[static_cast<std::size_t>(by * s + dy)].w0;
+        const auto accumulate = [&](bool sanitise) {
+            for (int dy = 0; dy < s; ++dy) {
+                const float* row = rgb.ptr<float>(by * s + dy);
+                if (sanitise) {
+                    clean.assign(row, row + n);
+                    bad += zeroNonFinite(clean);
+                    row = clean.data();
                 }
+                const auto w = static_cast<float>(source.rows[static_cast<std::size_t>(by * s + dy)].w0 / (total * s));
+                float* acc = sum.data();
+                if (dy == 0)
+                    for (int k = 0; k < n; ++k)
+                        acc[k] = w * row[k];
+                else
+                    for (int k = 0; k < n; ++k)
+                        acc[k] += w * row[k];
             }
-        }
-        if (row_bad == 0)
-            continue;
-        auto* mean = work.mean_rgb.ptr<cv::Vec3f>(by);
-        for (int bx = 0; bx < ww; ++bx)
-            mean[bx] *= static_cast<float>(s * s - bad[static_cast<std::size_t>(bx)]) / static_cast<float>(s * s);
+            float check = 0.0f; // NaN/Inf anywhere in the block row reaches it
+            auto* o = out.ptr<cv::Vec3f>(by);
+            for (int bx = 0; bx < out.cols; ++bx) {
+                cv::Vec3f v(0.0f, 0.0f, 0.0f);
+                const float* b = sum.data() + 3 * bx * s;
+                for (int k = 0; k < 3 * s; k += 3)
+                    v += cv::Vec3f(b[k], b[k + 1], b[k + 2]);
+                o[bx] = v;
+                check += v[0] + v[1] + v[2];
+            }
+            return std::isfinite(check);
+        };
+        if (!accumulate(false))
+            accumulate(true);
     }
+    return bad;
 }
 
 } // namespace
@@ -326,13 +358,10 @@ SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOp
     SphericalHarmonics sh;
     const int scale = workingScale(equirect_rgb.cols, equirect_rgb.rows, options.max_width);
     if (scale > 1) {
-        thread_local WorkingImage work;
-        buildWorkingImage(equirect_rgb, scale, work);
-        bad = work.nonfinite;
-        if (bad > 0)
-            countNonFiniteAsBlack(equirect_rgb, work);
-        long long none = 0; // block means are always finite
-        sh = projectGrid(work.mean_rgb, none);
+        thread_local cv::Mat reduced;
+        bad = blockAverage(equirect_rgb, scale, tablesFor(equirect_rgb.cols, equirect_rgb.rows), reduced);
+        long long none = 0; // the block means are finite
+        sh = projectGrid(reduced, none);
     } else {
         sh = projectGrid(equirect_rgb, bad);
     }
