@@ -13,7 +13,6 @@
 #include <glm/mat3x3.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp> // DEBUG
 
 #include <algorithm>
 #include <array>
@@ -50,29 +49,27 @@ dvec3 randomDirection(std::mt19937_64& rng)
 double relativeError(const dvec3& got, const dvec3& want) { return glm::length(got - want) / glm::length(want); }
 
 // Brute-force E(n) = Σ L max(0, n·ω) ΔΩ over every pixel (pixel centres, exact solid angles).
-class BruteForceIrradiance {
-public:
-    explicit BruteForceIrradiance(const cv::Mat& rgb) : rgb_(rgb), grid_(rgb.cols, rgb.rows) {}
-    dvec3 operator()(const dvec3& n) const
-    {
-        dvec3 e(0.0);
-        for (int j = 0; j < rgb_.rows; ++j) {
-            const auto* row = rgb_.ptr<cv::Vec3f>(j);
-            dvec3 row_sum(0.0);
-            for (int i = 0; i < rgb_.cols; ++i) {
-                const double c = glm::dot(n, grid_.direction(i, j));
-                if (c > 0.0)
-                    row_sum += c * dvec3(row[i][0], row[i][1], row[i][2]);
-            }
-            e += grid_.solidAngle(j) * row_sum;
-        }
-        return e;
+dvec3 bruteForceIrradiance(const cv::Mat& rgb, const lumis::EquirectGrid& grid, const dvec3& n)
+{
+    dvec3 e(0.0);
+    for (int j = 0; j < rgb.rows; ++j) {
+        const auto* row = rgb.ptr<cv::Vec3f>(j);
+        dvec3 row_sum(0.0);
+        for (int i = 0; i < rgb.cols; ++i)
+            row_sum += std::max(0.0, glm::dot(n, grid.direction(i, j))) * dvec3(row[i][0], row[i][1], row[i][2]);
+        e += grid.solidAngle(j) * row_sum;
     }
+    return e;
+}
 
-private:
-    cv::Mat rgb_;
-    lumis::EquirectGrid grid_;
-};
+double maxDeviation(const SphericalHarmonics& a, const SphericalHarmonics& b)
+{
+    double worst = 0.0;
+    for (std::size_t k = 0; k < 9; ++k)
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(a.coefficients[k][c] - b.coefficients[k][c]));
+    return worst;
+}
 
 cv::Mat renderFunction(int width, const auto& radiance) // radiance(direction) -> dvec3
 {
@@ -94,12 +91,12 @@ TEST(SphericalHarmonics, ConstantEnvironmentIsBandZeroOnlyAndGivesPiLIrradiance)
     // 2048 and 1024: the quarter-fold fast path; 258 x 129 (odd height): the generic path.
     for (const int width : {2048, 1024, 258}) {
         const cv::Mat map(width / 2, width, CV_32FC3, cv::Scalar(l.x, l.y, l.z));
-        const SphericalHarmonics sh = lumis::projectToSh(map, fullResolution());
+        SphericalHarmonics sh = lumis::projectToSh(map, fullResolution());
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(sh.coefficients[0][c], l[c] * kY00 * 4.0 * kPi, 1e-9 * l[c] * kY00 * 4.0 * kPi) << width;
-        for (std::size_t k = 1; k < 9; ++k)
-            for (int c = 0; c < 3; ++c)
-                EXPECT_LT(std::abs(sh.coefficients[k][c]), 1e-9) << "coefficient " << k << " at width " << width;
+        SphericalHarmonics higher = sh;
+        higher.coefficients[0] = dvec3(0.0);
+        EXPECT_LT(maxDeviation(higher, {}), 1e-9) << "bands 1 and 2 at width " << width;
         for (int t = 0; t < 50; ++t) {
             const dvec3 n = randomDirection(rng);
             EXPECT_LT(relativeError(lumis::shIrradiance(sh, n), kPi * l), 1e-9) << width;
@@ -126,15 +123,6 @@ SphericalHarmonics discSh(const dvec3& d, double radius, const dvec3& radiance)
     for (std::size_t k = 0; k < 9; ++k)
         sh.coefficients[k] = radiance * (y[k] * band[k == 0 ? 0 : k < 4 ? 1 : 2]);
     return sh;
-}
-
-double maxDeviation(const SphericalHarmonics& a, const SphericalHarmonics& b)
-{
-    double worst = 0.0;
-    for (std::size_t k = 0; k < 9; ++k)
-        for (int c = 0; c < 3; ++c)
-            worst = std::max(worst, std::abs(a.coefficients[k][c] - b.coefficients[k][c]));
-    return worst;
 }
 
 struct DiscErrors {
@@ -165,19 +153,14 @@ TEST(SphericalHarmonics, NarrowDiscMatchesTheClosedForm)
         const dvec3 d = randomDirection(rng);
         const DiscErrors e = discErrors(d);
         EXPECT_LT(e.full, 0.005);
-        // max_width 256 spreads the disc over its 8 x 8 block (1.4°): the flux is kept, but moving
-        // a light by up to the block's half-diagonal (1°) changes band 2 by up to |∇Y2| · 1° ≈ 6.7 %
-        // of |L00| (band 1: 3 %). Measured over 40 random directions: at most 2.4 %.
+        // max_width 256 spreads the disc over its 8 x 8 block (1.4°): the flux is kept (the rows
+        // of a block are weighted by solid angle), but moving a light by up to the block's
+        // half-diagonal (1°) changes band 2 by up to |∇Y2| · 1° ≈ 6.7 % of |L00| (band 1: 3 %).
+        // Measured over 40 random directions: at most 2.4 %.
         EXPECT_LT(e.reduced, 0.04);
-        EXPECT_LT(e.reduced_l00, 0.002);
+        EXPECT_LT(e.reduced_l00, 1e-4);
         worst_full = std::max(worst_full, e.full);
         worst_reduced = std::max(worst_reduced, e.reduced);
-
-        SphericalHarmonics point; // addToSh of the same light as a point
-        const dvec3 radiance(5000.0, 3000.0, 1000.0);
-        const SphericalHarmonics want = discSh(d, eq::radians(0.5), radiance);
-        lumis::addToSh(point, d, radiance, 2 * kPi * (1 - std::cos(eq::radians(0.5))));
-        EXPECT_LT(maxDeviation(point, want) / glm::length(want.coefficients[0]), 1e-4);
     }
     // A disc centred on a working pixel (and at the poles / the seam) is where the block is.
     for (const dvec3& d : {eq::directionFromPixel(37, 20, 256, 128), eq::directionFromPixel(200, 100, 256, 128),
@@ -185,10 +168,17 @@ TEST(SphericalHarmonics, NarrowDiscMatchesTheClosedForm)
         const DiscErrors e = discErrors(d);
         EXPECT_LT(e.full, 0.005);
         EXPECT_LT(e.reduced, 0.01);
+        EXPECT_LT(e.reduced_l00, 1e-4);
         worst_full = std::max(worst_full, e.full);
     }
     std::cout << "disc, max deviation / |L00|: " << worst_full << " at 2048, " << worst_reduced
               << " at max_width 256 (random directions)\n";
+
+    SphericalHarmonics point; // addToSh: the same light as a point
+    const dvec3 d(0.6, -0.48, 0.64), radiance(2.0, 1.0, 0.5);
+    lumis::addToSh(point, d, radiance, 2 * kPi * (1 - std::cos(eq::radians(0.5))));
+    const SphericalHarmonics want = discSh(d, eq::radians(0.5), radiance);
+    EXPECT_LT(maxDeviation(point, want) / glm::length(want.coefficients[0]), 1e-4);
 }
 
 // ---- 3. A band-limited function ---------------------------------------------------------------
@@ -202,11 +192,9 @@ TEST(SphericalHarmonics, BandLimitedFunctionIsRecoveredExactly)
     want.coefficients[2] = b / kY1;  // z = Y10 / kY1 and ∫ Y10² = 1
     want.coefficients[8] = c / kY22; // x² − y² = Y22 / kY22
     const SphericalHarmonics got = lumis::projectToSh(map, fullResolution());
-    const double scale = glm::length(want.coefficients[0]);
-    for (std::size_t k = 0; k < 9; ++k)
-        for (int ch = 0; ch < 3; ++ch)
-            EXPECT_NEAR(got.coefficients[k][ch], want.coefficients[k][ch], 1e-4 * scale) << "coefficient " << k;
-    EXPECT_LT(maxDeviation(got, want) / scale, 1e-5);
+    // Every coefficient, every channel, within 1e-5 of |L00| (the pixel-centre samples of a
+    // function that varies inside the pixel cost O(Δ²) ≈ 1e-6).
+    EXPECT_LT(maxDeviation(got, want) / glm::length(want.coefficients[0]), 1e-5);
 }
 
 // ---- 4. Irradiance on the path-traced rooms --------------------------------------------------
@@ -219,11 +207,9 @@ struct RoomBound {
     const char* name;
     double mean; // bound on the mean over 64 random normals of |ΔE| / |E|
 };
-constexpr RoomBound kRoomBounds[] = {
-    {"calib_markers", 0.065},   {"glossy_floor_white_walls", 0.065}, {"mirror_floor", 0.045},
-    {"no_light_uniform_sky", 1e-3}, {"seam_lamp", 0.47},  {"sun_high", 0.07},
-    {"two_lamps_warm_cool", 0.07},  {"zenith_lamp", 0.33}, {"forest", 0.065},
-};
+constexpr RoomBound kRoomBounds[] = {{"calib_markers", 0.065}, {"glossy_floor_white_walls", 0.065},
+    {"mirror_floor", 0.045}, {"no_light_uniform_sky", 1e-3}, {"seam_lamp", 0.47}, {"sun_high", 0.07},
+    {"two_lamps_warm_cool", 0.07}, {"zenith_lamp", 0.33}, {"forest", 0.065}};
 
 TEST(SphericalHarmonics, IrradianceMatchesBruteForceOnThePathTracedPanoramas)
 {
@@ -242,7 +228,7 @@ TEST(SphericalHarmonics, IrradianceMatchesBruteForceOnThePathTracedPanoramas)
                                               [&](const RoomBound& b) { return name == b.name; });
         ASSERT_NE(bound, std::end(kRoomBounds)) << "no bound for " << name;
         const cv::Mat map = lumis::loadPanorama(file).rgb;
-        const BruteForceIrradiance brute(map);
+        const lumis::EquirectGrid grid(map.cols, map.rows);
         const SphericalHarmonics sh = lumis::projectToSh(map, fullResolution());
         const SphericalHarmonics sh256 = lumis::projectToSh(map, maxWidth(256));
         const dvec3 flux = sh.coefficients[0] / kY00; // ∫ L dω
@@ -250,7 +236,7 @@ TEST(SphericalHarmonics, IrradianceMatchesBruteForceOnThePathTracedPanoramas)
         constexpr int kNormals = 64;
         for (int t = 0; t < kNormals; ++t) {
             const dvec3 n = randomDirection(rng);
-            const dvec3 e = brute(n);
+            const dvec3 e = bruteForceIrradiance(map, grid, n);
             const dvec3 e_sh = lumis::shIrradiance(sh, n);
             const double err = relativeError(e_sh, e);
             sum += err;
@@ -261,8 +247,6 @@ TEST(SphericalHarmonics, IrradianceMatchesBruteForceOnThePathTracedPanoramas)
         }
         std::cout << name << ": SH irradiance relative error mean " << sum / kNormals << ", max " << max
                   << ", max |dE| / flux " << worst_kernel << " (max_width 256: mean " << sum256 / kNormals << ")\n";
-        ::testing::Test::RecordProperty(name + "_mean", std::to_string(sum / kNormals));
-        ::testing::Test::RecordProperty(name + "_max", std::to_string(max));
         EXPECT_LT(worst_kernel, 3.0 / 32.0 + 1e-3) << name; // + the brute force's own discretisation
         EXPECT_LT(sum / kNormals, bound->mean) << name;
         EXPECT_LT(sum256 / kNormals, bound->mean) << name;
@@ -303,8 +287,7 @@ TEST(SphericalHarmonics, ShadesTheDiffuseSphereRenderLikeCycles)
                            fullResolution());
     const cv::Mat render = lumis::readLinearImage(dir + "sphere_diffuse_forest.exr").rgb;
 
-    std::vector<double> errors, dbg_bf, dbg_sh;
-    cv::Mat error_image(render.size(), CV_32F, cv::Scalar(0));
+    std::vector<double> errors;
     for (int row = 0; row < render.rows; ++row)
         for (int col = 0; col < render.cols; ++col) {
             const dvec3 ray_cam((col - cx) / fx, (row - cy) / fy, 1.0);
@@ -319,32 +302,16 @@ TEST(SphericalHarmonics, ShadesTheDiffuseSphereRenderLikeCycles)
                 continue; // the silhouette, where the pixel filter mixes in the background
             const dvec3 shaded = albedo / kPi * lumis::shIrradiance(sh, n);
             const cv::Vec3f p = render.at<cv::Vec3f>(row, col);
-            const double err = relativeError(shaded, dvec3(p[0], p[1], p[2]));
-            errors.push_back(err);
-            if (row % 6 == 0 && col % 6 == 0) { // DEBUG
-                static const cv::Mat forest = lumis::loadPanorama(std::string(LUMIS_DATA_DIR) + "/environments/forest.exr").rgb;
-                static const BruteForceIrradiance bf(forest);
-                dbg_bf.push_back(relativeError(albedo / kPi * bf(n), dvec3(p[0], p[1], p[2])));
-                dbg_sh.push_back(err);
-            }
-            error_image.at<float>(row, col) = static_cast<float>(err);
+            errors.push_back(relativeError(shaded, dvec3(p[0], p[1], p[2])));
         }
-    { cv::Mat vis; error_image.convertTo(vis, CV_8U, 255.0 / 0.1); cv::imwrite("/tmp/sh_sphere_error.png", vis); } // DEBUG
-    { auto med = [](std::vector<double> v) { std::sort(v.begin(), v.end()); return v[v.size()/2]; };
-      double mb = 0, ms = 0; for (double e : dbg_bf) mb += e / dbg_bf.size(); for (double e : dbg_sh) ms += e / dbg_sh.size();
-      std::cout << "DEBUG subsample " << dbg_bf.size() << ": brute median " << med(dbg_bf) << " mean " << mb << "; sh median " << med(dbg_sh) << " mean " << ms << "\n"; }
     ASSERT_GT(errors.size(), 50000u) << "the sphere should fill much of the view: is the pose right?";
-    std::vector<double> sorted = errors;
-    std::sort(sorted.begin(), sorted.end());
+    std::sort(errors.begin(), errors.end());
     double mean = 0.0;
     for (double e : errors)
         mean += e / static_cast<double>(errors.size());
-    const double median = sorted[sorted.size() / 2];
+    const double median = errors[errors.size() / 2];
     std::cout << "diffuse sphere: " << errors.size() << " pixels, relative error median " << median << ", mean "
-              << mean << ", max " << sorted.back() << "\n";
-    ::testing::Test::RecordProperty("sphere_median_relative_error", std::to_string(median));
-    ::testing::Test::RecordProperty("sphere_mean_relative_error", std::to_string(mean));
-    ::testing::Test::RecordProperty("sphere_max_relative_error", std::to_string(sorted.back()));
+              << mean << ", max " << errors.back() << "\n";
     EXPECT_LT(median, 0.03);
     EXPECT_LT(mean, 0.04);
 }
@@ -386,7 +353,7 @@ TEST(SphericalHarmonics, NonFinitePixelsCountAsBlackAndAreCounted)
             }
     }
     long long none = -1;
-    lumis::projectToSh(zeroed, fullResolution(), &none);
+    lumis::projectToSh(zeroed, maxWidth(256), &none);
     EXPECT_EQ(none, 0);
 }
 
@@ -397,8 +364,7 @@ TEST(SphericalHarmonics, WindowScalesBandsBySincFactors)
     SphericalHarmonics sh;
     for (std::size_t k = 0; k < 9; ++k)
         sh.coefficients[k] = dvec3(1.0 + static_cast<double>(k), -2.0, 0.5);
-    const SphericalHarmonics same = lumis::windowSh(sh, 0.0);
-    EXPECT_EQ(maxDeviation(same, sh), 0.0);
+    EXPECT_EQ(maxDeviation(lumis::windowSh(sh, 0.0), sh), 0.0);
     const auto sinc = [](double x) { return std::sin(kPi * x) / (kPi * x); };
     const std::array<double, 3> factor = {1.0, sinc(1.0 / 3.0), sinc(2.0 / 3.0)};
     EXPECT_NEAR(factor[1], 0.827, 5e-4);

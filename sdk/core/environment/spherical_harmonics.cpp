@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace lumis {
@@ -53,10 +54,10 @@ struct ProjectionTables {
     int width = 0;
     int height = 0;
     bool quarter_fold = false; // width % 4 == 0: the fast path below applies
-    // Fast path: the first quarter of the columns, each value repeated for R, G, B.
-    std::vector<float> cos_az, sin_az, cos_2az, sin_2az;
-    // Other widths: every column, once.
-    std::vector<double> col_cos_az, col_sin_az, col_cos_2az, col_sin_2az;
+    // cos az, sin az, cos 2az, sin 2az. Fast path: the first quarter of the columns, each value
+    // repeated for R, G, B. Other widths: every column, once, in double.
+    std::array<std::vector<float>, 4> quarter;
+    std::array<std::vector<double>, 4> column;
     std::vector<RowWeights> rows;
 
     void build(int w, int h);
@@ -85,34 +86,22 @@ void ProjectionTables::build(int w, int h)
         r.wcc = delta * kappa2 * ((st - st * st * st / 3.0) - (sb - sb * sb * sb / 3.0));
     }
 
-    const auto azimuth = [w](int i) { return 2.0 * kPi * ((i + 0.5) / w - 0.5); };
-    if (quarter_fold) {
-        const auto n = static_cast<std::size_t>(3 * (w / 4));
-        cos_az.resize(n);
-        sin_az.resize(n);
-        cos_2az.resize(n);
-        sin_2az.resize(n);
+    const auto fill = [w](auto& tables, int columns, int repeat) {
+        using T = typename std::decay_t<decltype(tables[0])>::value_type;
+        const auto n = static_cast<std::size_t>(columns * repeat);
+        for (auto& v : tables)
+            v.resize(n);
         for (std::size_t k = 0; k < n; ++k) {
-            const double az = azimuth(static_cast<int>(k / 3));
-            cos_az[k] = static_cast<float>(std::cos(az));
-            sin_az[k] = static_cast<float>(std::sin(az));
-            cos_2az[k] = static_cast<float>(std::cos(2.0 * az));
-            sin_2az[k] = static_cast<float>(std::sin(2.0 * az));
+            const double az = 2.0 * kPi * ((static_cast<double>(k / static_cast<std::size_t>(repeat)) + 0.5) / w - 0.5);
+            const std::array<double, 4> v = {std::cos(az), std::sin(az), std::cos(2.0 * az), std::sin(2.0 * az)};
+            for (std::size_t f = 0; f < 4; ++f)
+                tables[f][k] = static_cast<T>(v[f]);
         }
-    } else {
-        const auto n = static_cast<std::size_t>(w);
-        col_cos_az.resize(n);
-        col_sin_az.resize(n);
-        col_cos_2az.resize(n);
-        col_sin_2az.resize(n);
-        for (int i = 0; i < w; ++i) {
-            const double az = azimuth(i);
-            col_cos_az[static_cast<std::size_t>(i)] = std::cos(az);
-            col_sin_az[static_cast<std::size_t>(i)] = std::sin(az);
-            col_cos_2az[static_cast<std::size_t>(i)] = std::cos(2.0 * az);
-            col_sin_2az[static_cast<std::size_t>(i)] = std::sin(2.0 * az);
-        }
-    }
+    };
+    if (quarter_fold)
+        fill(quarter, w / 4, 3);
+    else
+        fill(column, w, 1);
 }
 
 // Tables for a size, built once and reused by later frames. Per thread, so no locking: a few
@@ -150,8 +139,8 @@ glm::dvec3 channelSums(const Lanes& lanes)
 // halves the multiplications: with s = L(i) + L(i+W/2), d = L(i) − L(i+W/2) (and s', d' for
 // the column a quarter on), band 1 only sees d, d' and band 2 only t = s − s'. A constant row
 // folds to exact zeros, so its higher bands are exactly 0. Plain arrays, no branches: GCC
-// vectorises the lane loop; the band sums are float within a row (≤ W/(4·kLanes/3) terms a
-// lane), the total is double.
+// vectorises the lane loop; the band sums are float within a row (W/16 terms a lane), the
+// total and every sum across rows are double.
 RowSums rowSumsQuarterFold(const float* row, const ProjectionTables& t)
 {
     const int n = 3 * (t.width / 4); // floats in a quarter row
@@ -159,10 +148,10 @@ RowSums rowSumsQuarterFold(const float* row, const ProjectionTables& t)
     const float* q1 = row + n;
     const float* q2 = row + 2 * n;
     const float* q3 = row + 3 * n;
-    const float* ca = t.cos_az.data();
-    const float* sa = t.sin_az.data();
-    const float* c2 = t.cos_2az.data();
-    const float* s2 = t.sin_2az.data();
+    const float* ca = t.quarter[0].data();
+    const float* sa = t.quarter[1].data();
+    const float* c2 = t.quarter[2].data();
+    const float* s2 = t.quarter[3].data();
     double sum[kLanes] = {};
     float c1a[kLanes] = {}, s1a[kLanes] = {}, c2a[kLanes] = {}, s2a[kLanes] = {};
     const auto body = [&](int k, int m) {
@@ -192,10 +181,10 @@ RowSums rowSumsGeneric(const float* row, const ProjectionTables& t)
         const glm::dvec3 l(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
         const auto c = static_cast<std::size_t>(i);
         r.sum += l;
-        r.cos_az += l * t.col_cos_az[c];
-        r.sin_az += l * t.col_sin_az[c];
-        r.cos_2az += l * t.col_cos_2az[c];
-        r.sin_2az += l * t.col_sin_2az[c];
+        r.cos_az += l * t.column[0][c];
+        r.sin_az += l * t.column[1][c];
+        r.cos_2az += l * t.column[2][c];
+        r.sin_2az += l * t.column[3][c];
     }
     return r;
 }

@@ -1,6 +1,7 @@
 #include "core/image/working_image.hpp"
 
 #include "core/image/color.hpp"
+#include "core/sphere/equirect.hpp"
 
 #include <opencv2/core/hal/intrin.hpp>
 
@@ -25,18 +26,18 @@ struct BlockRowAccumulator {
 // propagate into the sums (not always into the maxima), and the blocks they reach are redone
 // pixel by pixel. This loop reads
 // every source pixel and bounds the cost of the whole detection.
-void accumulateRows(const float* const* rows, int scale, int n, BlockRowAccumulator& a)
+void accumulateRows(const float* const* rows, const float* weights, int scale, int n, BlockRowAccumulator& a)
 {
     float* sum = a.sum.data();
     float* mx = a.max.data();
     int k = 0;
 #if CV_SIMD128
     for (; k + 4 <= n; k += 4) {
-        cv::v_float32x4 s = cv::v_load(rows[0] + k);
-        cv::v_float32x4 m = s;
+        cv::v_float32x4 m = cv::v_load(rows[0] + k);
+        cv::v_float32x4 s = m * cv::v_setall_f32(weights[0]);
         for (int dy = 1; dy < scale; ++dy) {
             const cv::v_float32x4 v = cv::v_load(rows[dy] + k);
-            s = s + v;
+            s = cv::v_fma(v, cv::v_setall_f32(weights[dy]), s);
             m = cv::v_max(m, v); // NaN may be lost here; the sum keeps it
         }
         cv::v_store(sum + k, s);
@@ -44,9 +45,9 @@ void accumulateRows(const float* const* rows, int scale, int n, BlockRowAccumula
     }
 #endif
     for (; k < n; ++k) {
-        float s = rows[0][k], m = s;
+        float m = rows[0][k], s = m * weights[0];
         for (int dy = 1; dy < scale; ++dy) {
-            s += rows[dy][k];
+            s += rows[dy][k] * weights[dy];
             m = std::max(m, rows[dy][k]);
         }
         sum[k] = s;
@@ -57,9 +58,10 @@ void accumulateRows(const float* const* rows, int scale, int n, BlockRowAccumula
 bool finite(float x) { return x - x == 0.0f; }
 
 // A block that holds NaN/Inf, pixel by pixel: bad pixels are dropped and counted.
-int measureBlockSkippingNonFinite(const cv::Mat& rgb, int bx, int by, int scale, float mean[3], float peak[3])
+int measureBlockSkippingNonFinite(const cv::Mat& rgb, int bx, int by, int scale, const float* weights, float mean[3],
+                                  float peak[3])
 {
-    double s[3] = {0.0, 0.0, 0.0};
+    double s[3] = {0.0, 0.0, 0.0}, weight = 0.0;
     int invalid = 0;
     peak[0] = peak[1] = peak[2] = 0.0f;
     for (int dy = 0; dy < scale; ++dy) {
@@ -70,21 +72,21 @@ int measureBlockSkippingNonFinite(const cv::Mat& rgb, int bx, int by, int scale,
                 continue;
             }
             for (int c = 0; c < 3; ++c) {
-                s[c] += p[c];
+                s[c] += static_cast<double>(weights[dy]) * p[c];
                 peak[c] = std::max(peak[c], p[c]);
             }
+            weight += weights[dy];
         }
     }
-    const int valid = scale * scale - invalid;
     for (int c = 0; c < 3; ++c)
-        mean[c] = valid > 0 ? static_cast<float>(s[c] / valid) : 0.0f;
+        mean[c] = weight > 0.0 ? static_cast<float>(s[c] / weight) : 0.0f;
     return invalid;
 }
 
 // Block means and peaks of one block row from its column sums and maxima. The block width is a
 // template parameter for the usual scales so that the inner loops unroll.
 template <int kScale>
-long long finishBlockRowFixed(const cv::Mat& rgb, int by, int scale, const BlockRowAccumulator& acc,
+long long finishBlockRowFixed(const cv::Mat& rgb, int by, int scale, const float* weights, const BlockRowAccumulator& acc,
                               cv::Vec3f* mean, float* mean_y, float* peak_y, float& global_max)
 {
     const int s_count = kScale > 0 ? kScale : scale;
@@ -108,7 +110,7 @@ long long finishBlockRowFixed(const cv::Mat& rgb, int by, int scale, const Block
         float block_mean[3] = {s0 * inv_count, s1 * inv_count, s2 * inv_count};
         float m[3] = {m0, m1, m2};
         if (!finite(s0 + s1 + s2))
-            invalid += measureBlockSkippingNonFinite(rgb, bx, by, s_count, block_mean, m);
+            invalid += measureBlockSkippingNonFinite(rgb, bx, by, s_count, weights, block_mean, m);
         // Negative values (ringing in some EXRs) average in; a block is never negative.
         for (int c = 0; c < 3; ++c)
             block_mean[c] = std::max(block_mean[c], 0.0f);
@@ -122,15 +124,15 @@ long long finishBlockRowFixed(const cv::Mat& rgb, int by, int scale, const Block
     return invalid;
 }
 
-long long finishBlockRow(const cv::Mat& rgb, int by, int scale, const BlockRowAccumulator& acc, cv::Vec3f* mean,
-                         float* mean_y, float* peak_y, float& global_max)
+long long finishBlockRow(const cv::Mat& rgb, int by, int scale, const float* weights, const BlockRowAccumulator& acc,
+                         cv::Vec3f* mean, float* mean_y, float* peak_y, float& global_max)
 {
     switch (scale) {
-    case 1: return finishBlockRowFixed<1>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
-    case 2: return finishBlockRowFixed<2>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
-    case 4: return finishBlockRowFixed<4>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
-    case 8: return finishBlockRowFixed<8>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
-    default: return finishBlockRowFixed<0>(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+    case 1: return finishBlockRowFixed<1>(rgb, by, scale, weights, acc, mean, mean_y, peak_y, global_max);
+    case 2: return finishBlockRowFixed<2>(rgb, by, scale, weights, acc, mean, mean_y, peak_y, global_max);
+    case 4: return finishBlockRowFixed<4>(rgb, by, scale, weights, acc, mean, mean_y, peak_y, global_max);
+    case 8: return finishBlockRowFixed<8>(rgb, by, scale, weights, acc, mean, mean_y, peak_y, global_max);
+    default: return finishBlockRowFixed<0>(rgb, by, scale, weights, acc, mean, mean_y, peak_y, global_max);
     }
 }
 
@@ -158,19 +160,29 @@ void buildWorkingImage(const cv::Mat& rgb, int scale, WorkingImage& out)
 
     thread_local BlockRowAccumulator acc;
     thread_local std::vector<const float*> rows;
+    thread_local std::vector<float> weights;
     acc.resize(static_cast<std::size_t>(width));
     rows.resize(static_cast<std::size_t>(scale));
+    weights.resize(static_cast<std::size_t>(scale));
     long long invalid_total = 0;
     float global_max = 0.0f;
     for (int by = 0; by < wh; ++by) {
-        for (int dy = 0; dy < scale; ++dy)
+        // Rows of a block are weighted by their solid angle (they differ near the poles), scaled
+        // so that the weights of a block row sum to `scale`.
+        double total = 0.0;
+        for (int dy = 0; dy < scale; ++dy) {
             rows[static_cast<std::size_t>(dy)] = rgb.ptr<float>(by * scale + dy);
-        accumulateRows(rows.data(), scale, 3 * width, acc);
+            total += equirect::pixelSolidAngle(by * scale + dy, width, rgb.rows);
+        }
+        for (int dy = 0; dy < scale; ++dy)
+            weights[static_cast<std::size_t>(dy)] = static_cast<float>(
+                scale * equirect::pixelSolidAngle(by * scale + dy, width, rgb.rows) / total);
+        accumulateRows(rows.data(), weights.data(), scale, 3 * width, acc);
 
         auto* mean = out.mean_rgb.ptr<cv::Vec3f>(by);
         auto* mean_y = out.mean_luminance.ptr<float>(by);
         auto* peak_y = out.peak_luminance.ptr<float>(by);
-        invalid_total += finishBlockRow(rgb, by, scale, acc, mean, mean_y, peak_y, global_max);
+        invalid_total += finishBlockRow(rgb, by, scale, weights.data(), acc, mean, mean_y, peak_y, global_max);
     }
     out.nonfinite = invalid_total;
     out.max_luminance = global_max;

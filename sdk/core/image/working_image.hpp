@@ -6,7 +6,7 @@
 namespace lumis {
 
 struct WorkingImage {
-    cv::Mat mean_rgb;       // CV_32FC3 block means of the finite pixels (0 if none)
+    cv::Mat mean_rgb;       // CV_32FC3 solid-angle-weighted block means of the finite pixels (0 if none)
     cv::Mat mean_luminance; // CV_32F luminance of mean_rgb
     cv::Mat peak_luminance; // CV_32F luminance of the per-channel maxima of each block (the
                             // brightest pixel's luminance when one pixel holds all three)
