@@ -5,6 +5,7 @@
 #include "core/environment/cube_map_builder.hpp"
 #include "core/environment/specular_prefilter.hpp"
 #include "core/environment/spherical_harmonics.hpp"
+#include "core/image/working_image.hpp"
 #include "core/sphere/equirect.hpp"
 
 #include <benchmark/benchmark.h>
@@ -73,6 +74,19 @@ void BM_ShProjection(benchmark::State& state)
     }
 }
 
+// What SH costs inside light detection: the detector's working image (1024×512 for a
+// 2048×1024 frame, already computed) projected from a 256-wide copy.
+void BM_ShFromWorkingImage(benchmark::State& state)
+{
+    cv::setNumThreads(1);
+    lumis::WorkingImage work;
+    lumis::buildWorkingImage(panorama2048().rgb, 2, work);
+    for (auto _ : state) {
+        const lumis::SphericalHarmonics sh = lumis::projectToSh(work.mean_rgb, lumis::ShProjectionOptions{256});
+        benchmark::DoNotOptimize(sh.coefficients[0].x);
+    }
+}
+
 void BM_SpecularPrefilter(benchmark::State& state)
 {
     cv::setNumThreads(static_cast<int>(state.range(1)));
@@ -97,6 +111,7 @@ BENCHMARK(BM_CubeMap)->Args({256, 1})->Args({512, 1})->Args({256, 2})->Args({512
 BENCHMARK(BM_CubeMapRemap)->Args({256, 1})->Args({512, 1})->Unit(benchmark::kMillisecond);
 // {max width (0 = full 2048)}
 BENCHMARK(BM_ShProjection)->Arg(0)->Arg(1024)->Arg(512)->Arg(256)->Arg(128)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShFromWorkingImage)->Unit(benchmark::kMillisecond);
 // {samples, threads}: base 256, 5 levels
 BENCHMARK(BM_SpecularPrefilter)->Args({16, 1})->Args({16, 2})->Args({32, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

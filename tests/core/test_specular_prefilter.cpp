@@ -1,8 +1,8 @@
 // GGX specular prefilter (split sum, n = v = r): a constant environment stays constant, the mean
 // radiance is kept, a tiny light's lobe sits on the light and widens with roughness like the
 // closed-form GGX kernel (also at a face centre and a cube corner), the result agrees with a
-// brute-force convolution and converges with more samples, level 0 is the input, buffers are
-// reused, bad input throws.
+// brute-force convolution and converges with more samples, level 0 is the input, face views
+// into larger images work, buffers are reused, bad input throws.
 #include "core/environment/specular_prefilter.hpp"
 
 #include "core/environment/cube_map_builder.hpp"
@@ -171,6 +171,8 @@ TEST(SpecularPrefilter, KeepsTheMeanRadianceOfASmoothEnvironment)
     const PrefilteredCubeMap out = prefilter(cube, 6);
     for (std::size_t k = 1; k < out.levels.size(); ++k) {
         const cv::Vec3d level_mean = solidAngleMean(out.levels[k]);
+        std::printf("  level %zu (r = %.2f): mean / input mean = %.4f %.4f %.4f\n", k, out.roughness[k],
+                    level_mean[0] / mean[0], level_mean[1] / mean[1], level_mean[2] / mean[2]);
         for (int ch = 0; ch < 3; ++ch)
             EXPECT_NEAR(level_mean[ch] / mean[ch], 1.0, 0.03) << "level " << k << " channel " << ch;
     }
@@ -309,6 +311,34 @@ TEST(SpecularPrefilter, RoughnessZeroLevelIsTheInputExactly)
     }
 }
 
+TEST(SpecularPrefilter, OneLevelIsJustTheInput)
+{
+    const CubeMap cube = texturedCube(16);
+    const PrefilteredCubeMap out = prefilter(cube, 1);
+    ASSERT_EQ(out.levels.size(), 1u);
+    ASSERT_EQ(out.roughness.size(), 1u);
+    for (std::size_t f = 0; f < kFaces; ++f)
+        EXPECT_EQ(cv::norm(out.levels[0].faces[f], cube.faces[f], cv::NORM_INF), 0.0);
+}
+
+// Faces that are views into larger images (rows not continuous) give the same result.
+TEST(SpecularPrefilter, AcceptsFacesThatAreViewsIntoLargerImages)
+{
+    const CubeMap cube = texturedCube(32);
+    CubeMap views = cube;
+    for (std::size_t f = 0; f < kFaces; ++f) {
+        cv::Mat canvas(40, 50, CV_32FC3, cv::Scalar::all(-1.0));
+        cube.faces[f].copyTo(canvas(cv::Rect(7, 3, 32, 32)));
+        views.faces[f] = canvas(cv::Rect(7, 3, 32, 32));
+        ASSERT_FALSE(views.faces[f].isContinuous());
+    }
+    const PrefilteredCubeMap expected = prefilter(cube, 5), actual = prefilter(views, 5);
+    for (std::size_t k = 0; k < expected.levels.size(); ++k)
+        for (std::size_t f = 0; f < kFaces; ++f)
+            EXPECT_EQ(cv::norm(actual.levels[k].faces[f], expected.levels[k].faces[f], cv::NORM_INF), 0.0)
+                << "level " << k << " face " << f;
+}
+
 TEST(SpecularPrefilter, ReusesBuffersAndAcceptsItsOwnLevelZeroAsInput)
 {
     const CubeMap cube = texturedCube(32);
@@ -358,6 +388,7 @@ TEST(SpecularPrefilter, RejectsUnsuitableCubesAndOptions)
     expectError(constantCube(16, grey), {0, 16}, "options.levels");
     expectError(constantCube(16, grey), {3, 0}, "options.samples");
     expectError(CubeMap{}, {3, 16}, "empty");
+    expectError(CubeMap{32768, {}}, {3, 16}, "exceeds 16384"); // checked before any face is read
     CubeMap wrong_face = constantCube(16, grey);
     wrong_face.faces[3] = cv::Mat(8, 16, CV_32FC3, cv::Scalar::all(0.5));
     expectError(wrong_face, {3, 16}, "face -Y is 16x8");

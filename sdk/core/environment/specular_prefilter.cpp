@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -23,19 +24,24 @@
 // by n·l. Filtered importance sampling (Křivánek & Colbert 2008): a sample of pdf(l) = D(h)/4
 // (n = v) stands for Ωs = 1 / (N·pdf); it reads the source mip whose texel Ωp·4^lod matches it,
 // lod = max(0, ½·log2(Ωs/Ωp) + 1), Ωp = 4π / (6·base²) the solid angle of an average base texel.
+// The source mips are 2× box reductions (cv::INTER_AREA) of the radiance cube, down to 1×1.
 // The lookup is bilinear within the face (edges clamp, like sampleCubeMap) and *linear between the
-// two nearest mips* (trilinear): since lod depends only on the sample, not the texel, a nearest-mip
-// rule would not produce seams, but it would quantise each sample's footprint by up to 2× in width;
-// the blend costs a second bilinear fetch (skipped when the lod is clamped at the 1×1 mip).
+// two nearest mips* (trilinear). Since lod depends only on the sample, not on the texel, a
+// nearest-mip rule would make no seams and cost half the fetches, but it quantises each sample's
+// footprint by up to 2× in width, and with 256 samples a 1° light's lobe came out up to 2× too
+// narrow against the closed-form kernel (trilinear: within 8 %).
 // Per texel the tangent-space samples are rotated into an orthonormal frame around n built with
 // the branchless construction of Duff et al. 2017 ("Building an Orthonormal Basis, Revisited"),
-// which is robust at the poles. Rows of all levels are spread over cv::parallel_for_ at once.
+// which is robust at the poles. Samples go in chunks through three loops: geometry (rotation,
+// face, s, t) and footprints (taps, weights) are branch-free over structure-of-arrays tables, so
+// they vectorise; only the gathers are scalar. Rows of all levels share one cv::parallel_for_.
 
 namespace lumis {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxSize = 16384; // 3·N² floats of a face fit an int32 offset
 
 bool isPowerOfTwo(int n) { return n > 0 && (n & (n - 1)) == 0; }
 
@@ -64,120 +70,141 @@ double radicalInverse(std::uint32_t bits)
     return static_cast<double>(bits) * 2.3283064365386963e-10; // / 2^32
 }
 
-// One GGX sample of a level, in the tangent frame of n = (0, 0, 1).
-struct LobeSample {
-    float x, y, z;  // the reflected direction l
-    float weight;   // n·l / Σ n·l (the weights of a level sum to 1)
-    int mip;        // source mip read; mip + 1 too when fraction > 0
-    float fraction; // weight of mip + 1
+// Raw view of one source mip for the inner loop. All faces of a mip are continuous (rows of 3·N
+// floats), so one row length serves every face.
+struct MipView {
+    std::array<const float*, kCubeFaces> data{};
+    float scale = 0.0f; // the face size N
+    float top = 0.0f;   // N − 1
+    int last = 0;       // the last x0 (y0) of a 2×2 footprint
+    int row = 0;        // floats per row: 3·N
+    int dx = 0;         // floats to the right-hand tap: 0 on a 1×1 face, where all four coincide
 };
 
-std::vector<LobeSample> lobeSamples(double alpha, int samples, int base_size, int mip_count)
+// What every sample of a level reads from one of its two mips (structure of arrays).
+struct TapTable {
+    std::vector<float> weight; // (n·l / Σ n·l)·(1 − fraction) for the first, ·fraction for the second
+    std::vector<float> scale, top;
+    std::vector<int> last, row, dx;
+
+    void add(float w, const MipView& mip)
+    {
+        weight.push_back(w);
+        scale.push_back(mip.scale);
+        top.push_back(mip.top);
+        last.push_back(mip.last);
+        row.push_back(mip.row);
+        dx.push_back(mip.dx);
+    }
+};
+
+// A level's GGX samples: l in the tangent frame of n = (0, 0, 1) and the two mips each reads
+// (mip and mip + 1; the second only where its weight is > 0). Structure of arrays, so that the
+// per-texel loops over the samples vectorise.
+struct Lobe {
+    std::vector<float> x, y, z;
+    std::vector<int> mip;
+    std::array<TapTable, 2> taps;
+};
+
+Lobe lobeOf(double alpha, int samples, int base_size, const std::vector<MipView>& mips)
 {
+    const int mip_count = static_cast<int>(mips.size());
     const double a2 = alpha * alpha;
     const double base_texel_solid_angle = 4.0 * kPi / (6.0 * base_size * static_cast<double>(base_size));
-    const double max_lod = mip_count - 1;
     const auto lodOf = [&](double cos_h) {
         const double d = cos_h * cos_h * (a2 - 1.0) + 1.0;
         const double pdf = a2 / (kPi * d * d) / 4.0; // D(h) / 4
         const double sample_solid_angle = 1.0 / (samples * pdf);
-        return std::clamp(0.5 * std::log2(sample_solid_angle / base_texel_solid_angle) + 1.0, 0.0, max_lod);
+        return std::clamp(0.5 * std::log2(sample_solid_angle / base_texel_solid_angle) + 1.0, 0.0,
+                          static_cast<double>(mip_count - 1));
     };
-    const auto make = [&](double x, double y, double z, double weight, double lod) {
-        int mip = static_cast<int>(lod);
-        double fraction = lod - mip;
-        if (mip >= mip_count - 1) {
-            mip = mip_count - 1;
-            fraction = 0.0;
-        }
-        return LobeSample{static_cast<float>(x), static_cast<float>(y), static_cast<float>(z), static_cast<float>(weight),
-                          mip, static_cast<float>(fraction)};
+    struct Sample {
+        double x, y, z, n_dot_l, lod;
     };
-
-    std::vector<LobeSample> table;
-    table.reserve(static_cast<std::size_t>(samples));
+    std::vector<Sample> kept;
+    kept.reserve(static_cast<std::size_t>(samples));
     double total = 0.0;
     for (int i = 0; i < samples; ++i) {
         const double xi1 = (i + 0.5) / samples; // centred Hammersley: midpoints of N strata
         const double xi2 = radicalInverse(static_cast<std::uint32_t>(i));
         const double cos_h = std::sqrt((1.0 - xi1) / (1.0 + (a2 - 1.0) * xi1));
         const double sin_h = std::sqrt(std::max(0.0, 1.0 - cos_h * cos_h));
-        const double n_dot_l = 2.0 * cos_h * cos_h - 1.0;
+        const double n_dot_l = 2.0 * cos_h * cos_h - 1.0; // l = 2(n·h)h − n
         if (n_dot_l <= 0.0)
             continue;
         const double phi = 2.0 * kPi * xi2;
-        const double hx = sin_h * std::cos(phi), hy = sin_h * std::sin(phi);
-        table.push_back(make(2.0 * cos_h * hx, 2.0 * cos_h * hy, n_dot_l, n_dot_l, lodOf(cos_h)));
+        kept.push_back({2.0 * cos_h * sin_h * std::cos(phi), 2.0 * cos_h * sin_h * std::sin(phi), n_dot_l, n_dot_l,
+                        lodOf(cos_h)});
         total += n_dot_l;
     }
-    if (table.empty()) { // only possible for very few samples at α ≈ 1: fall back to the mirror direction
-        table.push_back(make(0.0, 0.0, 1.0, 1.0, lodOf(1.0)));
+    if (kept.empty()) { // only for very few samples at α ≈ 1: fall back to the mirror direction
+        kept.push_back({0.0, 0.0, 1.0, 1.0, lodOf(1.0)});
         total = 1.0;
     }
-    for (LobeSample& s : table)
-        s.weight = static_cast<float>(s.weight / total);
-    return table;
+    Lobe lobe;
+    for (const Sample& s : kept) {
+        const int mip = std::min(static_cast<int>(s.lod), mip_count - 1);
+        const int next = std::min(mip + 1, mip_count - 1);
+        const double fraction = mip == next ? 0.0 : s.lod - mip;
+        const double weight = s.n_dot_l / total;
+        lobe.x.push_back(static_cast<float>(s.x));
+        lobe.y.push_back(static_cast<float>(s.y));
+        lobe.z.push_back(static_cast<float>(s.z));
+        lobe.mip.push_back(mip);
+        lobe.taps[0].add(static_cast<float>(weight * (1.0 - fraction)), mips[static_cast<std::size_t>(mip)]);
+        lobe.taps[1].add(static_cast<float>(weight * fraction), mips[static_cast<std::size_t>(next)]);
+    }
+    return lobe;
 }
 
-// Raw view of one source mip for the inner loop (strides in floats; faces may be ROIs).
-struct MipView {
-    std::array<const float*, kCubeFaces> data{};
-    std::array<std::ptrdiff_t, kCubeFaces> stride{};
-    int size = 0;
+constexpr std::size_t kChunk = 32; // samples handled per pass of the per-texel loops
+
+// Where a chunk of samples reads one of its mips: the float offset of the top-left tap within
+// the face, and the four bilinear weights (times the sample's weight).
+struct Footprints {
+    std::array<int, kChunk> offset;
+    std::array<float, kChunk> w00, w01, w10, w11;
 };
 
-// OpenGL's face selection (the same rule as cubeFaceOf), in float: face and texel coordinates
-// x = s·size − 0.5, y = t·size − 0.5 are computed once and reused for both mips.
-inline int selectFace(float x, float y, float z, float& sc, float& tc)
+// min(max(v, 0), top) for top ≥ 0, on the float bits (see filterRow on why not std::clamp).
+inline float clampToFace(float v, float top)
 {
-    const float ax = std::abs(x), ay = std::abs(y), az = std::abs(z);
-    float ma;
-    int face;
-    if (ax >= ay && ax >= az) {
-        ma = ax;
-        face = x >= 0.0f ? 0 : 1;
-        sc = x >= 0.0f ? -z : z;
-        tc = -y;
-    } else if (ay >= az) {
-        ma = ay;
-        face = y >= 0.0f ? 2 : 3;
-        sc = x;
-        tc = y >= 0.0f ? z : -z;
-    } else {
-        ma = az;
-        face = z >= 0.0f ? 4 : 5;
-        sc = z >= 0.0f ? x : -x;
-        tc = -y;
-    }
-    const float inv = 0.5f / ma; // ma > 0: l is a unit vector
-    sc = sc * inv + 0.5f;        // s in [0, 1]
-    tc = tc * inv + 0.5f;        // t in [0, 1]
-    return face;
+    std::int32_t bits = std::bit_cast<std::int32_t>(v);
+    bits &= ~(bits >> 31); // negative → +0
+    const std::int32_t top_bits = std::bit_cast<std::int32_t>(top);
+    return std::bit_cast<float>(bits < top_bits ? bits : top_bits);
 }
 
-// Adds weight × the bilinear value of face `face` of `mip` at (s, t); edges clamp within the face.
-inline void addBilinear(const MipView& mip, int face, float s, float t, float weight, float* sum)
+// Bilinear footprints (edges clamp within the face, like sampleCubeMap) of samples
+// [begin, begin + count) at face coordinates (s, t) in [0, 1]².
+inline void footprints(const TapTable& taps, std::size_t begin, std::size_t count, const float* fs, const float* ft,
+                       Footprints& out)
 {
-    const int n = mip.size;
-    const float top = static_cast<float>(n - 1);
-    const float x = std::clamp(s * static_cast<float>(n) - 0.5f, 0.0f, top);
-    const float y = std::clamp(t * static_cast<float>(n) - 0.5f, 0.0f, top);
-    const int last = n >= 2 ? n - 2 : 0;
-    const int x0 = std::min(static_cast<int>(x), last), y0 = std::min(static_cast<int>(y), last);
-    const int dx = n >= 2 ? 3 : 0;
-    const std::ptrdiff_t dy = n >= 2 ? mip.stride[static_cast<std::size_t>(face)] : 0;
-    const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
-    const float* p = mip.data[static_cast<std::size_t>(face)] + y0 * mip.stride[static_cast<std::size_t>(face)] + 3 * x0;
-    const float w00 = weight * (1.0f - fx) * (1.0f - fy), w01 = weight * fx * (1.0f - fy);
-    const float w10 = weight * (1.0f - fx) * fy, w11 = weight * fx * fy;
-    for (int c = 0; c < 3; ++c)
-        sum[c] += w00 * p[c] + w01 * p[dx + c] + w10 * p[dy + c] + w11 * p[dy + dx + c];
+    for (std::size_t j = 0; j < count; ++j) {
+        const std::size_t k = begin + j;
+        const float x = clampToFace(fs[j] * taps.scale[k] - 0.5f, taps.top[k]);
+        const float y = clampToFace(ft[j] * taps.scale[k] - 0.5f, taps.top[k]);
+        int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+        x0 = x0 < taps.last[k] ? x0 : taps.last[k];
+        y0 = y0 < taps.last[k] ? y0 : taps.last[k];
+        const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+        const float w = taps.weight[k];
+        out.offset[j] = y0 * taps.row[k] + 3 * x0;
+        out.w00[j] = w * (1.0f - fx) * (1.0f - fy);
+        out.w01[j] = w * fx * (1.0f - fy);
+        out.w10[j] = w * (1.0f - fx) * fy;
+        out.w11[j] = w * fx * fy;
+    }
 }
 
 // One output row (face, row) of a level.
-void filterRow(const std::vector<LobeSample>& lobe, const std::vector<MipView>& mips, CubeFace face, int row,
-               cv::Mat& out)
+void filterRow(const Lobe& lobe, const std::vector<MipView>& mips, CubeFace face, int row, cv::Mat& out)
 {
+    std::array<float, kChunk> fs, ft;
+    std::array<int, kChunk> fc;
+    std::array<Footprints, 2> feet;
+    const std::size_t samples = lobe.mip.size();
     const int n = out.cols;
     auto* dst = out.ptr<float>(row);
     const double t = (row + 0.5) / n;
@@ -191,17 +218,52 @@ void filterRow(const std::vector<LobeSample>& lobe, const std::vector<MipView>& 
         const float b1x = 1.0f + sign * nx * nx * a, b1y = sign * b, b1z = -sign * nx;
         const float b2x = b, b2y = sign + ny * ny * a, b2z = -ny;
         float sum[3] = {0.0f, 0.0f, 0.0f};
-        for (const LobeSample& s : lobe) {
-            const float lx = s.x * b1x + s.y * b2x + s.z * nx;
-            const float ly = s.x * b1y + s.y * b2y + s.z * ny;
-            const float lz = s.x * b1z + s.y * b2z + s.z * nz;
-            float fs, ft;
-            const int f = selectFace(lx, ly, lz, fs, ft);
-            if (s.fraction > 0.0f) {
-                addBilinear(mips[static_cast<std::size_t>(s.mip)], f, fs, ft, s.weight * (1.0f - s.fraction), sum);
-                addBilinear(mips[static_cast<std::size_t>(s.mip + 1)], f, fs, ft, s.weight * s.fraction, sum);
-            } else {
-                addBilinear(mips[static_cast<std::size_t>(s.mip)], f, fs, ft, s.weight, sum);
+        for (std::size_t begin = 0; begin < samples; begin += kChunk) {
+            const std::size_t count = std::min(kChunk, samples - begin);
+            const float* tx = lobe.x.data() + begin;
+            const float* ty = lobe.y.data() + begin;
+            const float* tz = lobe.z.data() + begin;
+            // l in cube space, then OpenGL's face selection (the rule of cubeFaceOf) and (s, t).
+            // Comparisons are made on the float bits (|l| as int32 orders like the float) and only
+            // selects follow: with trapping math (GCC's default) float comparisons under a
+            // condition keep the compiler from vectorising, integer ones do not.
+            for (std::size_t j = 0; j < count; ++j) {
+                const float lx = tx[j] * b1x + ty[j] * b2x + tz[j] * nx;
+                const float ly = tx[j] * b1y + ty[j] * b2y + tz[j] * ny;
+                const float lz = tx[j] * b1z + ty[j] * b2z + tz[j] * nz;
+                const float ax = std::fabs(lx), ay = std::fabs(ly), az = std::fabs(lz);
+                const auto ix = std::bit_cast<std::int32_t>(ax), iy = std::bit_cast<std::int32_t>(ay);
+                const auto iz = std::bit_cast<std::int32_t>(az);
+                const bool neg_x = std::bit_cast<std::int32_t>(lx) < 0, neg_y = std::bit_cast<std::int32_t>(ly) < 0;
+                const bool neg_z = std::bit_cast<std::int32_t>(lz) < 0;
+                const bool x_major = (ix >= iy) & (ix >= iz), y_over_z = iy >= iz;
+                const float major = x_major ? ax : (y_over_z ? ay : az);
+                const float s_x = neg_x ? lz : -lz, s_z = neg_z ? -lx : lx, t_y = neg_y ? -lz : lz;
+                const float sc = x_major ? s_x : (y_over_z ? lx : s_z);
+                const float tc = x_major ? -ly : (y_over_z ? t_y : -ly);
+                const int f_x = neg_x ? 1 : 0, f_y = neg_y ? 3 : 2, f_z = neg_z ? 5 : 4;
+                fc[j] = x_major ? f_x : (y_over_z ? f_y : f_z);
+                const float half_inverse = 0.5f / major; // major > 0: l is a unit vector
+                fs[j] = sc * half_inverse + 0.5f;
+                ft[j] = tc * half_inverse + 0.5f;
+            }
+            footprints(lobe.taps[0], begin, count, fs.data(), ft.data(), feet[0]);
+            footprints(lobe.taps[1], begin, count, fs.data(), ft.data(), feet[1]);
+            // The gathers: four taps of three channels from each of the two mips.
+            for (std::size_t j = 0; j < count; ++j) {
+                const std::size_t k = begin + j;
+                const auto f = static_cast<std::size_t>(fc[j]);
+                for (std::size_t tap = 0; tap < 2; ++tap) {
+                    const TapTable& table = lobe.taps[tap];
+                    if (tap == 1 && !(table.weight[k] > 0.0f))
+                        break;
+                    const Footprints& foot = feet[tap];
+                    const float* p = mips[static_cast<std::size_t>(lobe.mip[k]) + tap].data[f] + foot.offset[j];
+                    const int dx = table.dx[k], dy = dx != 0 ? table.row[k] : 0;
+                    for (int c = 0; c < 3; ++c)
+                        sum[c] += foot.w00[j] * p[c] + foot.w01[j] * p[dx + c] + foot.w10[j] * p[dy + c] +
+                                  foot.w11[j] * p[dy + dx + c];
+                }
             }
         }
         dst[3 * col + 0] = sum[0];
@@ -222,6 +284,8 @@ void validate(const CubeMap& radiance, const SpecularPrefilterOptions& options)
     if (!isPowerOfTwo(radiance.size))
         throw Error(what + "cube map size " + std::to_string(radiance.size) +
                     " is not a power of two (the mip chain halves it down to 1; build the cube at 2^k)");
+    if (radiance.size > kMaxSize) // texel offsets are 32-bit
+        throw Error(what + "cube map size " + std::to_string(radiance.size) + " exceeds " + std::to_string(kMaxSize));
     const int max_levels = log2OfPowerOfTwo(radiance.size) + 1;
     if (options.levels > max_levels)
         throw Error(what + std::to_string(options.levels) + " levels need a cube map of size >= 2^" +
@@ -260,10 +324,25 @@ void SpecularPrefilter::build(const CubeMap& radiance, const SpecularPrefilterOp
     const int levels = options.levels;
     const int mip_count = log2OfPowerOfTwo(base) + 1;
 
-    // Source mips: 0 is the radiance itself (shared, for the duration of the call), then 2× boxes.
+    // Level 0: a deep copy (the caller may reuse its cube; a no-op when it passed out.levels[0]).
+    out.levels.resize(static_cast<std::size_t>(levels));
+    out.roughness.resize(static_cast<std::size_t>(levels));
+    out.levels[0].size = base;
+    out.roughness[0] = 0.0;
+    for (std::size_t f = 0; f < kCubeFaces; ++f)
+        if (out.levels[0].faces[f].data != source[f].data || out.levels[0].faces[f].step[0] != source[f].step[0])
+            source[f].copyTo(out.levels[0].faces[f]);
+
+    // Source mips: 0 shares level 0 (copied only if that is not continuous), then 2× boxes.
     source_mips_.resize(static_cast<std::size_t>(mip_count));
     source_mips_[0].size = base;
-    source_mips_[0].faces = source;
+    for (std::size_t f = 0; f < kCubeFaces; ++f) {
+        const cv::Mat& level0 = out.levels[0].faces[f];
+        if (level0.isContinuous())
+            source_mips_[0].faces[f] = level0;
+        else
+            level0.copyTo(source_mips_[0].faces[f]);
+    }
     for (int m = 1; m < mip_count; ++m) {
         CubeMap& mip = source_mips_[static_cast<std::size_t>(m)];
         mip.size = base >> m;
@@ -273,24 +352,18 @@ void SpecularPrefilter::build(const CubeMap& radiance, const SpecularPrefilterOp
     }
     std::vector<MipView> views(static_cast<std::size_t>(mip_count));
     for (std::size_t m = 0; m < views.size(); ++m) {
-        views[m].size = source_mips_[m].size;
-        for (std::size_t f = 0; f < kCubeFaces; ++f) {
-            const cv::Mat& img = source_mips_[m].faces[f];
-            views[m].data[f] = img.ptr<float>();
-            views[m].stride[f] = static_cast<std::ptrdiff_t>(img.step[0] / sizeof(float));
-        }
+        const int n = source_mips_[m].size;
+        views[m].scale = static_cast<float>(n);
+        views[m].top = static_cast<float>(n - 1);
+        views[m].last = n >= 2 ? n - 2 : 0;
+        views[m].row = 3 * n;
+        views[m].dx = n >= 2 ? 3 : 0;
+        for (std::size_t f = 0; f < kCubeFaces; ++f)
+            views[m].data[f] = source_mips_[m].faces[f].ptr<float>();
     }
 
-    out.levels.resize(static_cast<std::size_t>(levels));
-    out.roughness.resize(static_cast<std::size_t>(levels));
-    out.levels[0].size = base;
-    out.roughness[0] = 0.0;
-    for (std::size_t f = 0; f < kCubeFaces; ++f)
-        if (out.levels[0].faces[f].data != source[f].data || out.levels[0].faces[f].step[0] != source[f].step[0])
-            source[f].copyTo(out.levels[0].faces[f]);
-
     // Levels ≥ 1: their sample tables, and one flat range over all their (face, row) pairs.
-    std::vector<std::vector<LobeSample>> lobes(static_cast<std::size_t>(levels));
+    std::vector<Lobe> lobes(static_cast<std::size_t>(levels));
     std::vector<int> row_begin(static_cast<std::size_t>(levels) + 1, 0);
     for (int k = 1; k < levels; ++k) {
         const auto ku = static_cast<std::size_t>(k);
@@ -300,7 +373,7 @@ void SpecularPrefilter::build(const CubeMap& radiance, const SpecularPrefilterOp
         level.size = base >> k;
         for (cv::Mat& face : level.faces)
             face.create(level.size, level.size, CV_32FC3);
-        lobes[ku] = lobeSamples(r * r, options.samples, base, mip_count);
+        lobes[ku] = lobeOf(r * r, options.samples, base, views);
         row_begin[ku + 1] = row_begin[ku] + kCubeFaces * level.size;
     }
     const int total_rows = row_begin[static_cast<std::size_t>(levels)];
@@ -319,7 +392,7 @@ void SpecularPrefilter::build(const CubeMap& radiance, const SpecularPrefilterOp
         });
     }
     for (cv::Mat& face : source_mips_[0].faces)
-        face.release(); // do not keep the caller's cube alive
+        face.release(); // it shares out.levels[0]: do not keep that alive
 }
 
 } // namespace lumis
