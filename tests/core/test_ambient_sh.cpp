@@ -77,6 +77,7 @@ TEST(AmbientSh, AmbientPlusDirectLightsGivesTheMapsIrradiance)
     }
     // What is left is the order-2 truncation of a smooth textured room (the lamps, which order 2
     // cannot represent, are no longer in the harmonics).
+    RecordProperty("worst_relative_error", std::to_string(worst));
     EXPECT_LT(worst, 0.03);
 }
 

@@ -133,6 +133,7 @@ TEST(CubeMapBuilder, SamplingTheCubeEqualsSamplingThePanorama)
             sum += e;
         }
         RecordProperty("max_relative_error_" + std::to_string(n), std::to_string(max_error));
+        RecordProperty("mean_relative_error_" + std::to_string(n), std::to_string(sum / samples));
         EXPECT_LT(max_error, 0.01) << n;
         EXPECT_LT(sum / samples, 0.001) << n;
     }
@@ -165,6 +166,7 @@ TEST(CubeMapBuilder, NoSeamAcrossFaceEdges)
         worst = std::max(worst, glm::length(va - vb) / glm::length(va + vb) * 2.0);
     }
     // Across an edge the two faces agree as well as two neighbouring texels inside a face do.
+    RecordProperty("worst_edge_difference", std::to_string(worst));
     EXPECT_LT(worst, 0.02);
 }
 

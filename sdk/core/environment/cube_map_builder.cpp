@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -73,6 +74,7 @@ void CubeMapBuilder::prepare(int width, int height, int size)
     bilinear_.clear();
     for (int face = 0; face < kCubeFaces; ++face) {
         bilinear_begin_[static_cast<std::size_t>(face)] = static_cast<std::int32_t>(bilinear_.size());
+        cv::Mat map_x(size, size, CV_32F), map_y(size, size, CV_32F);
         for (int r = 0; r < size; ++r) {
             for (int c = 0; c < size; ++c) {
                 const std::size_t t = static_cast<std::size_t>(face) * per_face + static_cast<std::size_t>(r * size + c);
@@ -88,6 +90,8 @@ void CubeMapBuilder::prepare(int width, int height, int size)
                 const int x0 = static_cast<int>(std::floor(x));
                 const int y0 = std::min(static_cast<int>(y), height - 1);
                 const int col = (x0 % width + width) % width;
+                map_x.at<float>(r, c) = static_cast<float>(x);
+                map_y.at<float>(r, c) = static_cast<float>(y);
                 BilinearTap tap;
                 tap.texel = r * size + c;
                 tap.top_left = y0 * width + col;
@@ -98,6 +102,13 @@ void CubeMapBuilder::prepare(int width, int height, int size)
                 bilinear_.push_back(tap);
             }
         }
+        const auto taps = static_cast<std::size_t>(static_cast<std::int32_t>(bilinear_.size()) -
+                                                   bilinear_begin_[static_cast<std::size_t>(face)]);
+        remap_xy_[static_cast<std::size_t>(face)].release();
+        remap_fraction_[static_cast<std::size_t>(face)].release();
+        if (2 * taps > per_face) // BORDER_WRAP wraps the columns across the seam; rows are clamped
+            cv::convertMaps(map_x, map_y, remap_xy_[static_cast<std::size_t>(face)],
+                            remap_fraction_[static_cast<std::size_t>(face)], CV_16SC2);
     }
     bilinear_begin_[kCubeFaces] = static_cast<std::int32_t>(bilinear_.size());
 }
@@ -185,14 +196,24 @@ void CubeMapBuilder::finishFace(const Panorama& pano, int face, CubeMapFormat fo
         averageFiniteOnly(src, face, linear.data()); // NaN/Inf in the source: rare, done slowly
 
     // Bilinear texels (the face is finer than the source there).
-    for (std::int32_t k = bilinear_begin_[static_cast<std::size_t>(face)];
-         k < bilinear_begin_[static_cast<std::size_t>(face) + 1]; ++k) {
+    if (!remap_xy_[static_cast<std::size_t>(face)].empty()) {
+        thread_local cv::Mat looked_up;
+        cv::remap(pano.rgb, looked_up, remap_xy_[static_cast<std::size_t>(face)],
+                  remap_fraction_[static_cast<std::size_t>(face)], cv::INTER_LINEAR, cv::BORDER_WRAP);
+        const auto* l = looked_up.ptr<cv::Vec3f>(0);
+        for (std::size_t k = 0; k < per_face; ++k)
+            if (inverse_weight_[first + k] == 0.0f)
+                linear[k] = finite(l[k][0] + l[k][1] + l[k][2]) ? l[k] : cv::Vec3f(0.0f, 0.0f, 0.0f);
+    } else {
+        for (std::int32_t k = bilinear_begin_[static_cast<std::size_t>(face)];
+             k < bilinear_begin_[static_cast<std::size_t>(face) + 1]; ++k) {
         const BilinearTap& tap = bilinear_[static_cast<std::size_t>(k)];
         const cv::Vec3f* p = src + tap.top_left;
         const cv::Vec3f top = p[0] * (1.0f - tap.fx) + p[tap.right] * tap.fx;
         const cv::Vec3f bottom = p[tap.down] * (1.0f - tap.fx) + p[tap.down + tap.right] * tap.fx;
         const cv::Vec3f v = top * (1.0f - tap.fy) + bottom * tap.fy;
         linear[static_cast<std::size_t>(tap.texel)] = finite(v[0] + v[1] + v[2]) ? v : cv::Vec3f(0.0f, 0.0f, 0.0f);
+        }
     }
 
     if (format == CubeMapFormat::Float) {

@@ -54,6 +54,9 @@ private:
     std::vector<float> inverse_weight_;         // per texel: 1 / Σ weight of its pixels (0: bilinear)
     std::vector<BilinearTap> bilinear_;         // texels finer than the source, grouped by face
     std::array<std::int32_t, kCubeFaces + 1> bilinear_begin_{};
+    // Faces that are mostly finer than the source are looked up whole by cv::remap (its SIMD
+    // fixed-point path beats the taps there); their area-averaged texels then overwrite.
+    std::array<cv::Mat, kCubeFaces> remap_xy_, remap_fraction_;
 };
 
 } // namespace lumis
