@@ -1,11 +1,14 @@
-# lumis::core — images, the sphere, light estimation. GLM + OpenCV only: no OpenGL, no OSG.
+# lumis::core — images, the sphere, light estimation, environment (IBL). GLM + OpenCV only: no OpenGL, no OSG.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(glm REQUIRED)
 
-# environment/ is being written; list what exists (made explicit once complete).
-file(GLOB LUMIS_CORE_ENVIRONMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/environment/*.cpp)
 add_library(lumis_core
-  ${LUMIS_CORE_ENVIRONMENT_SOURCES}
+  environment/cube_map.cpp
+  environment/cube_map_builder.cpp
+  environment/cube_map_updater.cpp
+  environment/spherical_harmonics.cpp
+  environment/specular_prefilter.cpp
+  environment/local_sample.cpp
   image/panorama.cpp
   image/image_io.cpp
   sphere/equirect_grid.cpp
