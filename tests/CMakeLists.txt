@@ -21,3 +21,17 @@ add_test(NAME docs.lights_usage COMMAND lights_usage ${LUMIS_DATA_DIR}/panoramas
 set_tests_properties(docs.lights_usage PROPERTIES PASS_REGULAR_EXPRESSION "towards \\(-0\\.58")
 add_test(NAME cli.environment COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DDATA=${LUMIS_DATA_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_environment -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_environment_cli.cmake)
+
+# The scene layer (OpenSceneGraph, EGL offscreen rendering, glTF).
+if(LUMIS_BUILD_SCENE)
+  file(GLOB LUMIS_SCENE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
+  if(LUMIS_SCENE_TESTS)
+    add_executable(lumis_scene_tests ${LUMIS_SCENE_TESTS})
+    target_link_libraries(lumis_scene_tests PRIVATE lumis::scene lumis_test_support GTest::gtest_main
+                          opencv_imgcodecs opencv_imgproc lumis_warnings)
+    target_compile_definitions(lumis_scene_tests PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}"
+                               LUMIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                               LUMIS_OSG_PLUGIN_DIR="${PROJECT_BINARY_DIR}/osgPlugins")
+    gtest_discover_tests(lumis_scene_tests DISCOVERY_TIMEOUT 120)
+  endif()
+endif()

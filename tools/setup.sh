@@ -6,6 +6,8 @@ packages=(
   cmake ninja-build g++ pkg-config ccache
   libopencv-dev libglm-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  libopenscenegraph-dev openscenegraph libtinygltf-dev libstb-dev
+  libegl-dev libgl1-mesa-dri libegl-mesa0
 )
 
 missing=()

@@ -1,0 +1,170 @@
+// Uniforms and functions every lumis material shares: the estimated lights, the SH ambient, the
+// environment cube map, shadows and exposure. World frame: Z up (docs/conventions.md).
+#define MAX_LIGHTS 8
+#define PI 3.14159265358979
+
+uniform mat4 osg_ViewMatrixInverse;
+
+uniform int u_light_count;
+uniform vec3 u_light_direction[MAX_LIGHTS]; // world, from the scene towards the light
+uniform vec3 u_light_irradiance[MAX_LIGHTS]; // colour × irradiance (∫ L dω)
+uniform float u_light_shadowed[MAX_LIGHTS];  // 1 for the light the shadow map is cast from
+uniform vec3 u_sh[9];                        // ambient radiance SH, the documented order
+uniform float u_ambient_strength;
+uniform float u_exposure;
+
+uniform samplerCube u_environment;           // radiance cube + prefiltered mips
+uniform float u_environment_max_lod;
+uniform sampler2D u_local_sample;            // the AR image around the object (IBL_LOCAL)
+
+// World direction → cube-map lookup vector: cube = (x, z, −y)_world.
+vec3 worldToCube(vec3 d) { return vec3(d.x, d.z, -d.y); }
+
+// Ramamoorthi–Hanrahan irradiance from radiance SH: E(n) = Σ Â_l L_lm Y_lm(n).
+vec3 shIrradiance(vec3 n)
+{
+    const float a0 = PI, a1 = 2.0 * PI / 3.0, a2 = PI / 4.0;
+    vec3 e = a0 * 0.282095 * u_sh[0];
+    e += a1 * 0.488603 * (u_sh[1] * n.y + u_sh[2] * n.z + u_sh[3] * n.x);
+    e += a2 * (1.092548 * (u_sh[4] * n.x * n.y + u_sh[5] * n.y * n.z + u_sh[7] * n.x * n.z) +
+               0.315392 * u_sh[6] * (3.0 * n.z * n.z - 1.0) + 0.546274 * u_sh[8] * (n.x * n.x - n.y * n.y));
+    return max(e, vec3(0.0));
+}
+
+#ifdef SHADOWS
+uniform sampler2DShadow shadowTexture0;
+uniform float u_shadow_softness;  // 0 hard … 1 soft: widens the PCF kernel
+varying vec4 v_shadow_coordinates;
+
+#ifdef LUMIS_VERTEX
+void computeShadowCoordinates(vec4 eye)
+{
+    // VDSM (NO_SHADERS) sets the light's projection as eye-linear texgen planes on its base
+    // texture unit, which the renderer sets to 1.
+    v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[1]), dot(eye, gl_EyePlaneT[1]),
+                                dot(eye, gl_EyePlaneR[1]), dot(eye, gl_EyePlaneQ[1]));
+}
+#endif
+
+// Percentage-closer filtering; the kernel grows with the light's angular size.
+float shadowFactor()
+{
+    vec4 c = v_shadow_coordinates;
+    if (c.w <= 0.0)
+        return 1.0;
+    float radius = mix(0.5, 4.0, clamp(u_shadow_softness, 0.0, 1.0)) / 2048.0 * c.w;
+    float lit = 0.0;
+    for (int i = -2; i <= 2; ++i)
+        for (int j = -2; j <= 2; ++j)
+            lit += shadow2DProj(shadowTexture0, c + vec4(float(i) * radius, float(j) * radius, 0.0, 0.0)).r;
+    return lit / 25.0;
+}
+#else
+float shadowFactor() { return 1.0; }
+#endif
+
+// Diffuse light arriving at a surface, in two parts so that per-vertex lighting can still take
+// shadows per fragment: what the shadow-casting light brings, and everything else (the other
+// lights and the SH ambient).
+void diffuseLight(vec3 n, out vec3 shadowed, out vec3 unshadowed)
+{
+    shadowed = vec3(0.0);
+    unshadowed = u_ambient_strength * shIrradiance(n);
+    for (int k = 0; k < MAX_LIGHTS; ++k) {
+        if (k >= u_light_count)
+            break;
+        vec3 e = u_light_irradiance[k] * max(dot(n, u_light_direction[k]), 0.0);
+        if (u_light_shadowed[k] > 0.5)
+            shadowed += e;
+        else
+            unshadowed += e;
+    }
+}
+
+#ifdef LUMIS_FRAGMENT
+uniform sampler2D u_normal_map;
+uniform float u_normal_map_strength;
+uniform float u_ibl_strength;
+uniform vec3 u_camera_position;
+varying vec3 v_world_position;
+varying vec3 v_world_normal;
+varying vec4 v_world_tangent;
+varying vec2 v_uv;
+#ifdef PER_VERTEX_LIGHTING
+varying vec3 v_light_shadowed;
+varying vec3 v_light_unshadowed;
+#endif
+
+// The shading normal: the interpolated normal, bent by the normal map in the object's tangent
+// frame (turned to world space by the vertex shader), facing the viewer on back faces.
+vec3 surfaceNormal()
+{
+    vec3 n = normalize(v_world_normal);
+    if (!gl_FrontFacing)
+        n = -n;
+#ifdef NORMAL_MAP
+    vec3 t = normalize(v_world_tangent.xyz - n * dot(n, v_world_tangent.xyz));
+    vec3 b = cross(n, t) * v_world_tangent.w;
+    vec3 m = texture2D(u_normal_map, v_uv).xyz * 2.0 - 1.0;
+    m.xy *= u_normal_map_strength;
+    n = normalize(mat3(t, b, n) * m);
+#endif
+    return n;
+}
+
+vec3 viewDirection() { return normalize(u_camera_position - v_world_position); }
+
+// Diffuse irradiance at this fragment (per vertex or per fragment), shadows applied.
+vec3 fragmentDiffuseLight(vec3 n)
+{
+    vec3 shadowed, unshadowed;
+#ifdef PER_VERTEX_LIGHTING
+    shadowed = v_light_shadowed;
+    unshadowed = v_light_unshadowed;
+#else
+    diffuseLight(n, shadowed, unshadowed);
+#endif
+    return unshadowed + shadowed * shadowFactor();
+}
+
+// Environment radiance arriving from world direction d, blurred to roughness (0 … 1).
+vec3 environment(vec3 d, float roughness)
+{
+#ifdef IBL_LOCAL
+    // The local sample is the AR image around the object: looked up as a sphere map of the
+    // directions in front of the camera (an approximation, as in the thesis' local IBL).
+    return texture2D(u_local_sample, vec2(0.5 + 0.5 * d.x, 0.5 - 0.5 * d.z)).rgb;
+#else
+    return textureCubeLod(u_environment, worldToCube(d), roughness * u_environment_max_lod).rgb;
+#endif
+}
+
+float schlick(float f0, float cos_theta) { return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0); }
+
+// The image-based term a material adds for the IBL mode it was built with.
+vec3 imageBasedLight(vec3 n, vec3 v, float ior, float roughness)
+{
+    vec3 r = reflect(-v, n);
+    float f0 = pow((ior - 1.0) / (ior + 1.0), 2.0);
+#if defined(IBL_FRESNEL)
+    vec3 t = refract(-v, n, 1.0 / ior);
+    vec3 refracted = dot(t, t) > 0.0 ? environment(t, roughness) : environment(r, roughness);
+    return u_ibl_strength * mix(refracted, environment(r, roughness), schlick(f0, dot(n, v)));
+#elif defined(IBL_REFRACTION)
+    vec3 t = refract(-v, n, 1.0 / ior);
+    return u_ibl_strength * (dot(t, t) > 0.0 ? environment(t, roughness) : environment(r, roughness));
+#elif defined(IBL_REFLECTION)
+    return u_ibl_strength * schlick(f0, dot(n, v)) * environment(r, roughness);
+#else
+    return vec3(0.0);
+#endif
+}
+#endif
+
+// Linear radiance → what the framebuffer stores (exposure, then sRGB encoding).
+vec4 outputColor(vec3 radiance, float alpha)
+{
+    vec3 c = clamp(radiance * u_exposure, 0.0, 1.0);
+    vec3 srgb = mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+    return vec4(srgb, alpha);
+}

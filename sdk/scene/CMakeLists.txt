@@ -1,0 +1,36 @@
+# lumis::scene — OpenSceneGraph nodes, rendering and glTF on top of lumis::core.
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgViewer osgGA osgUtil osgShadow osgText)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(TinyGLTF REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(nlohmann_json REQUIRED)
+pkg_check_modules(STB REQUIRED stb)
+
+# Debian's OSG gives variables, not targets: one interface target for all of lumis.
+add_library(lumis_osg INTERFACE)
+target_include_directories(lumis_osg SYSTEM INTERFACE ${OPENSCENEGRAPH_INCLUDE_DIRS})
+target_link_libraries(lumis_osg INTERFACE ${OPENSCENEGRAPH_LIBRARIES} OpenGL::GL)
+
+add_library(lumis_scene
+  render/headless_context.cpp
+  render/offscreen_renderer.cpp
+  gltf/gltf_loader.cpp
+  gltf/tangent_space.cpp
+  materials/material_definition.cpp
+  materials/material_program.cpp
+)
+add_library(lumis::scene ALIAS lumis_scene)
+target_include_directories(lumis_scene PUBLIC ${PROJECT_SOURCE_DIR}/sdk)
+target_link_libraries(lumis_scene
+  PUBLIC lumis::core lumis_osg
+  PRIVATE OpenGL::EGL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json lumis_warnings)
+# tiny_gltf.h includes the stb headers; only the loader's TU sees it.
+set_source_files_properties(gltf/gltf_loader.cpp PROPERTIES INCLUDE_DIRECTORIES "${STB_INCLUDE_DIRS}")
+
+# `osgviewer model.glb` through OSG's plug-in mechanism.
+add_library(osgdb_gltf MODULE gltf/reader_writer_gltf.cpp)
+target_link_libraries(osgdb_gltf PRIVATE lumis_scene lumis_warnings)
+set_target_properties(osgdb_gltf PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/osgPlugins)
+# OSG looks for osgdb_<extension>.so: .glb files need the same plug-in under that name too.
+add_custom_command(TARGET osgdb_gltf POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE_NAME:osgdb_gltf> ${PROJECT_BINARY_DIR}/osgPlugins/osgdb_glb.so)

@@ -1,0 +1,55 @@
+#pragma once
+// Material definitions (materials/<name>.json): the shaders a material uses and the schema of
+// its parameters (name, type, default, range, label, group). The renderer builds its program and
+// uniforms from the schema, and the editor builds its panels from it.
+#include <glm/vec4.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lumis {
+
+enum class ParameterType { Float, Int, Bool, Color, Vec3 };
+
+struct ParameterValue {
+    glm::dvec4 value{0.0}; // float/int/bool in x; vec3/colour in xyz (colour: linear RGB)
+};
+
+struct MaterialParameter {
+    std::string name;        // the uniform is "u_" + name
+    ParameterType type = ParameterType::Float;
+    ParameterValue default_value;
+    double minimum = 0.0, maximum = 0.0; // inclusive range per component (ignored for Bool)
+    std::string label;       // for the editor
+    std::string group;       // editor panel section
+};
+
+struct MaterialDefinition {
+    std::string name;
+    std::string file;                   // the JSON it came from (errors name it)
+    std::string vertex_shader;          // absolute paths, resolved next to the JSON
+    std::string fragment_shader;
+    std::vector<std::string> defines;   // optional features (#define) a variant may switch on
+    std::vector<std::vector<std::string>> exclusive; // groups of defines of which a variant has at most one
+    std::vector<MaterialParameter> parameters;
+
+    const MaterialParameter* find(const std::string& parameter) const;
+};
+
+// Reads and checks a definition: known keys, types, defaults inside ranges, shader files exist.
+// Throws lumis::Error naming the file and the JSON path of the problem (e.g.
+// "materials/blinn_phong.json: parameters[2].default: 900 is outside [1, 512]").
+MaterialDefinition loadMaterialDefinition(const std::string& json_path);
+
+// All definitions in a folder (materials/), by name.
+std::map<std::string, MaterialDefinition> loadMaterialLibrary(const std::string& folder);
+
+// Values a scene or the editor sets, checked against the schema: unknown names, wrong arity and
+// out-of-range values throw lumis::Error naming the material, the parameter and `where` (the
+// scene file and JSON path). Returns the full set: the defaults overridden by `values`.
+std::map<std::string, ParameterValue> resolveParameters(const MaterialDefinition& material,
+                                                        const std::map<std::string, std::vector<double>>& values,
+                                                        const std::string& where);
+
+} // namespace lumis
