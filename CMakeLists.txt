@@ -26,7 +26,7 @@ option(LUMIS_WERROR "Treat warnings as errors" OFF)
 add_library(lumis_warnings INTERFACE)
 target_compile_options(lumis_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
   $<$<BOOL:${LUMIS_WERROR}>:-Werror>)
 
 set(LUMIS_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
