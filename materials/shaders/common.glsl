@@ -52,6 +52,7 @@ float shadowFactor()
     vec4 c = v_shadow_coordinates;
     if (c.w <= 0.0)
         return 1.0;
+    c.z -= 0.0015 * c.w; // depth bias: no self-shadowing acne on lit curved surfaces
     float radius = mix(0.5, 4.0, clamp(u_shadow_softness, 0.0, 1.0)) / 2048.0 * c.w;
     float lit = 0.0;
     for (int i = -2; i <= 2; ++i)
@@ -161,9 +162,14 @@ vec3 imageBasedLight(vec3 n, vec3 v, float ior, float roughness)
 }
 #endif
 
-// Linear radiance → what the framebuffer stores (exposure, then sRGB encoding).
+// Linear radiance → what the framebuffer stores: exposed and sRGB-encoded for 8-bit targets, or
+// exposed linear radiance (unclamped) when u_linear_output is set (float targets, the compositor).
+uniform bool u_linear_output;
+
 vec4 outputColor(vec3 radiance, float alpha)
 {
+    if (u_linear_output)
+        return vec4(max(radiance * u_exposure, vec3(0.0)), alpha);
     vec3 c = clamp(radiance * u_exposure, 0.0, 1.0);
     vec3 srgb = mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
     return vec4(srgb, alpha);

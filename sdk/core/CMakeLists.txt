@@ -9,6 +9,7 @@ add_library(lumis_core
   environment/spherical_harmonics.cpp
   environment/specular_prefilter.cpp
   environment/local_sample.cpp
+  composite/differential_composite.cpp
   image/panorama.cpp
   image/image_io.cpp
   sphere/equirect_grid.cpp

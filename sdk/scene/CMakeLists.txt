@@ -20,6 +20,8 @@ add_library(lumis_scene
   materials/material_program.cpp
   nodes/light_rig.cpp
   nodes/environment_probe.cpp
+  nodes/shadowed_scene.cpp
+  composite/ar_compositor.cpp
 )
 add_library(lumis::scene ALIAS lumis_scene)
 target_include_directories(lumis_scene PUBLIC ${PROJECT_SOURCE_DIR}/sdk)
