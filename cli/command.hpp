@@ -7,5 +7,6 @@ namespace lumis::cli {
 int lightsCommand(std::span<char* const> args);
 int cubemapCommand(std::span<char* const> args);
 int shCommand(std::span<char* const> args);
+int renderCommand(std::span<char* const> args); // needs the scene layer
 
 } // namespace lumis::cli

@@ -19,6 +19,8 @@ constexpr const char* kUsage =
     "         write the panorama as six cube-map faces\n"
     "  sh PANO [--json]\n"
     "         print the order-2 spherical-harmonic coefficients of the panorama\n"
+    "  render SCENE.json --out FRAME.png [--size WxH]\n"
+    "         render an AR scene offscreen and write the composite (with the scene layer)\n"
     "run 'lumis COMMAND --help' for a command's options\n";
 
 } // namespace
@@ -37,6 +39,10 @@ int main(int argc, char** argv)
             return lumis::cli::cubemapCommand(rest);
         if (std::strcmp(argv[1], "sh") == 0)
             return lumis::cli::shCommand(rest);
+#ifdef LUMIS_HAVE_SCENE
+        if (std::strcmp(argv[1], "render") == 0)
+            return lumis::cli::renderCommand(rest);
+#endif
         std::fprintf(stderr, "lumis: unknown command '%s'\n%s", argv[1], kUsage);
         return 2;
     } catch (const lumis::Error& e) {

@@ -22,6 +22,7 @@ add_library(lumis_scene
   nodes/environment_probe.cpp
   nodes/shadowed_scene.cpp
   composite/ar_compositor.cpp
+  ar/ar_scene.cpp
 )
 add_library(lumis::scene ALIAS lumis_scene)
 target_include_directories(lumis_scene PUBLIC ${PROJECT_SOURCE_DIR}/sdk)

@@ -38,6 +38,7 @@ osg::ref_ptr<osg::Geode> floorQuad(float half)
 struct ArScene {
     osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
     osg::ref_ptr<osg::Node> sphere;
+    osg::ref_ptr<osg::Geode> floor;
     lumis::OffscreenRenderer renderer{160, 120};
 
     ArScene()
@@ -50,11 +51,9 @@ struct ArScene {
         root->addUniform(new osg::Uniform("u_linear_output", true));
         const osg::Vec3 eye(0.6f, -1.2f, 0.8f);
         root->addUniform(new osg::Uniform("u_camera_position", eye));
-        osg::ref_ptr<osg::Geode> floor = floorQuad(2.0f);
-        floor->setNodeMask(lumis::kRealSceneMask);
+        floor = floorQuad(2.0f);
         rig->addChild(floor);
         sphere = lumis::loadGltf(std::string(LUMIS_DATA_DIR) + "/models/sphere.glb");
-        sphere->setNodeMask(lumis::kVirtualObjectMask);
         rig->addChild(sphere);
         lumis::LightEstimate estimate;
         lumis::Light light;
@@ -81,7 +80,7 @@ TEST(ArCompositor, WithoutVirtualObjectsTheCompositeIsTheCameraFrameExactly)
 {
     ArScene scene;
     scene.sphere->setNodeMask(0); // no virtual object in the frame
-    lumis::ArCompositor compositor(scene.renderer);
+    lumis::ArCompositor compositor(scene.renderer, scene.floor.get(), scene.sphere.get());
     const cv::Mat camera = cameraFrame();
     const lumis::ArFrame frame = compositor.render(camera);
     EXPECT_EQ(cv::norm(frame.composite, camera, cv::NORM_INF), 0.0);
@@ -92,7 +91,7 @@ TEST(ArCompositor, WithoutVirtualObjectsTheCompositeIsTheCameraFrameExactly)
 TEST(ArCompositor, TheVirtualObjectReplacesItsPixelsAndLeavesTheRestAlone)
 {
     ArScene scene;
-    lumis::ArCompositor compositor(scene.renderer);
+    lumis::ArCompositor compositor(scene.renderer, scene.floor.get(), scene.sphere.get());
     const cv::Mat camera = cameraFrame();
     const lumis::ArFrame frame = compositor.render(camera);
     const int covered = cv::countNonZero(frame.mask > 0.5f);

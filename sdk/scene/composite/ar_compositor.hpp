@@ -1,16 +1,14 @@
 #pragma once
-// The AR frame: the modelled real scene (node mask kRealSceneMask: the catcher floor, later the
-// reconstructed mesh) and the virtual objects (kVirtualObjectMask) rendered in linear float,
-// once with and once without the virtual objects, then composited over the camera frame by
-// differential rendering (core/composite/differential_composite.hpp).
+// The AR frame: the modelled real scene (the catcher floor, later the reconstructed mesh) and the
+// virtual objects rendered in linear float, once with and once without the virtual objects, then
+// composited over the camera frame by differential rendering (core/composite/differential_composite.hpp).
 #include "scene/render/offscreen_renderer.hpp"
 
 #include <opencv2/core/mat.hpp>
+#include <osg/Node>
+#include <osg/ref_ptr>
 
 namespace lumis {
-
-inline constexpr unsigned kRealSceneMask = 0x1;
-inline constexpr unsigned kVirtualObjectMask = 0x2;
 
 struct ArFrame {
     cv::Mat with_virtual; // CV_32FC3 linear: real model + virtual objects
@@ -22,15 +20,21 @@ struct ArFrame {
 
 class ArCompositor {
 public:
-    // Renders through `renderer` (its scene must hold both kinds of nodes, with u_linear_output
-    // set so the shaders write linear radiance).
-    explicit ArCompositor(OffscreenRenderer& renderer) : renderer_(renderer) {}
+    // `real_root` and `virtual_root` are nodes of the renderer's scene (the materials there must
+    // have u_linear_output set). The passes switch them on and off by node mask — not by the
+    // camera's cull mask, which osgShadow's ViewDependentShadowMap combines with its own masks,
+    // and which would leave hidden objects casting shadows.
+    ArCompositor(OffscreenRenderer& renderer, osg::Node* real_root, osg::Node* virtual_root)
+        : renderer_(renderer), real_root_(real_root), virtual_root_(virtual_root)
+    {
+    }
 
     // `camera` is the AR camera frame, linear RGB CV_32FC3 of the renderer's size.
     ArFrame render(const cv::Mat& camera);
 
 private:
     OffscreenRenderer& renderer_;
+    osg::ref_ptr<osg::Node> real_root_, virtual_root_;
 };
 
 } // namespace lumis

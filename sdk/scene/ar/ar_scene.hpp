@@ -1,0 +1,57 @@
+#pragma once
+// AR scene files (JSON) and rendering one AR frame from them: the light estimate of the
+// panorama, the environment probe, the virtual objects with their materials, the catcher floor,
+// shadows, and the differential composite over the AR camera frame (docs/rendering.md).
+#include "core/environment/local_sample.hpp"
+#include "core/lights/light_estimate.hpp"
+
+#include <glm/vec3.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lumis {
+
+struct SceneObject {
+    std::string model;                  // glTF path (resolved)
+    glm::dvec3 position{0.0};           // metres, world (Z up)
+    glm::dvec3 rotation_deg{0.0};       // about X, then Y, then Z
+    double scale = 1.0;
+    std::string material = "lambert";
+    std::map<std::string, std::vector<double>> parameters;
+    std::vector<std::string> variant;   // material switches, e.g. "IBL_FRESNEL"
+    std::string json_path;              // "objects[0]", for error messages
+};
+
+struct ArScene {
+    std::string file;                   // the scene file
+    PinholeCamera camera;               // OpenCV K and pose (world → camera)
+    std::string frame;                  // AR camera frame (image path)
+    std::string panorama;               // 360° radiance map (image path)
+    double catcher_z = 0.0;             // the real floor: a plane z = catcher_z
+    double catcher_size = 8.0;
+    glm::dvec3 catcher_albedo{0.5};     // its reflectance, for differential rendering
+    std::vector<SceneObject> objects;
+    std::string materials;              // material folder (default: the SDK's materials/)
+};
+
+// Reads and checks a scene file. Throws lumis::Error naming the file and the JSON path.
+ArScene loadArScene(const std::string& path, const std::string& default_materials);
+
+struct ArRenderTiming {
+    double estimate_ms = 0, environment_ms = 0, upload_ms = 0, draw_ms = 0, readback_ms = 0, composite_ms = 0;
+};
+
+struct ArRenderResult {
+    LightEstimate estimate;
+    cv::Mat composite;                  // CV_32FC3 linear, the AR frame
+    cv::Mat with_virtual, real_only, mask;
+    ArRenderTiming timing;
+};
+
+// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics).
+ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
+
+} // namespace lumis
