@@ -25,3 +25,9 @@ echo "JSON for one panorama (lumis lights PANO --json):"
 echo
 echo "The thesis pipeline on the seam lamp (it splits the lamp at the panorama's edge):"
 "$lumis" lights data/panoramas/seam_lamp.exr --mode thesis
+
+echo
+echo "An AR frame: the sample room's panorama lights a virtual sphere composited into its camera frame"
+mkdir -p build/demo
+"$lumis" render samples/ar_room/scene.json --out build/demo/ar_room.png
+echo "The AR frame is build/demo/ar_room.png (path-traced reference: data/ar/ar_room_warm_lamp_ar_obj.png)."
