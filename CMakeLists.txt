@@ -36,6 +36,8 @@ add_subdirectory(cli)
 if(LUMIS_BUILD_TESTS OR LUMIS_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)
 endif()
+include(cmake/LumisInstall.cmake)
+
 if(LUMIS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

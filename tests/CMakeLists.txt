@@ -35,3 +35,8 @@ if(LUMIS_BUILD_SCENE)
     gtest_discover_tests(lumis_scene_tests DISCOVERY_TIMEOUT 120)
   endif()
 endif()
+if(LUMIS_BUILD_SCENE)
+  add_test(NAME install.embedding_sample COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedding -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_embedding.cmake)
+  set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT 600)
+endif()

@@ -24,8 +24,9 @@ add_library(lumis_core
   lights/light_properties.cpp
 )
 add_library(lumis::core ALIAS lumis_core)
-target_include_directories(lumis_core PUBLIC ${PROJECT_SOURCE_DIR}/sdk)
+target_include_directories(lumis_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sdk> $<INSTALL_INTERFACE:include/lumis>)
+set_target_properties(lumis_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(lumis_core
   PUBLIC glm::glm opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs lumis_warnings)
+  PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:lumis_warnings>)
 target_compile_features(lumis_core PUBLIC cxx_std_20)

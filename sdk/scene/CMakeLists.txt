@@ -25,10 +25,12 @@ add_library(lumis_scene
   ar/ar_scene.cpp
 )
 add_library(lumis::scene ALIAS lumis_scene)
-target_include_directories(lumis_scene PUBLIC ${PROJECT_SOURCE_DIR}/sdk)
+target_include_directories(lumis_scene PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sdk> $<INSTALL_INTERFACE:include/lumis>)
+set_target_properties(lumis_scene PROPERTIES EXPORT_NAME scene)
+set_target_properties(lumis_osg PROPERTIES EXPORT_NAME osg)
 target_link_libraries(lumis_scene
   PUBLIC lumis::core lumis_osg
-  PRIVATE OpenGL::EGL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json lumis_warnings)
+  PRIVATE OpenGL::EGL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json $<BUILD_INTERFACE:lumis_warnings>)
 # tiny_gltf.h includes the stb headers; only the loader's TU sees it.
 set_source_files_properties(gltf/gltf_loader.cpp PROPERTIES INCLUDE_DIRECTORIES "${STB_INCLUDE_DIRS}")
 

@@ -1,0 +1,26 @@
+# `cmake --install`: the SDK libraries, their headers, the material library and a package config,
+# so an outside project embeds lumis with find_package(lumis) and links lumis::core / lumis::scene.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(LUMIS_INSTALL_TARGETS lumis_core)
+if(LUMIS_BUILD_SCENE)
+  list(APPEND LUMIS_INSTALL_TARGETS lumis_scene lumis_osg)
+endif()
+install(TARGETS ${LUMIS_INSTALL_TARGETS} EXPORT lumisTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/core DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis FILES_MATCHING PATTERN "*.hpp")
+if(LUMIS_BUILD_SCENE)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/scene DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis FILES_MATCHING PATTERN "*.hpp")
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/materials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lumis/materials)
+  install(TARGETS osgdb_gltf LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/lumis/osgPlugins)
+endif()
+install(EXPORT lumisTargets NAMESPACE lumis:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lumis)
+
+set(LUMIS_HAS_SCENE ${LUMIS_BUILD_SCENE})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/lumisConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/lumisConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lumis
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lumisConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/lumisConfig.cmake ${PROJECT_BINARY_DIR}/lumisConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lumis)
