@@ -21,6 +21,8 @@ add_library(lumis_scene
   nodes/light_rig.cpp
   nodes/environment_probe.cpp
   nodes/shadowed_scene.cpp
+  nodes/local_probe.cpp
+  nodes/video_background.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
 )
