@@ -23,6 +23,7 @@ add_library(lumis_scene
   nodes/shadowed_scene.cpp
   nodes/local_probe.cpp
   nodes/video_background.cpp
+  nodes/shadow_catcher.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
 )

@@ -9,6 +9,7 @@
 #include "scene/materials/material_program.hpp"
 #include "scene/nodes/environment_probe.hpp"
 #include "scene/nodes/light_rig.hpp"
+#include "scene/nodes/shadow_catcher.hpp"
 #include "scene/nodes/shadowed_scene.hpp"
 #include "scene/render/offscreen_renderer.hpp"
 
@@ -25,22 +26,6 @@
 #include <filesystem>
 
 namespace {
-
-osg::ref_ptr<osg::Geode> floorQuad(float half)
-{
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array, n = new osg::Vec3Array;
-    for (const auto& p : {osg::Vec3(-half, -half, 0), osg::Vec3(half, -half, 0), osg::Vec3(half, half, 0), osg::Vec3(-half, half, 0)}) {
-        v->push_back(p);
-        n->push_back({0.0f, 0.0f, 1.0f});
-    }
-    g->setVertexArray(v);
-    g->setNormalArray(n, osg::Array::BIND_PER_VERTEX);
-    g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, 4));
-    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-    geode->addDrawable(g);
-    return geode;
-}
 
 class MaterialGolden : public ::testing::TestWithParam<const char*> {};
 
@@ -75,15 +60,10 @@ TEST_P(MaterialGolden, SphereMatchesTheGoldenImage)
     rig->getOrCreateStateSet()->addUniform(new osg::Uniform("u_camera_position", eye));
 
     osg::ref_ptr<osg::Node> sphere = lumis::loadGltf(std::string(LUMIS_DATA_DIR) + "/models/sphere.glb");
-    osg::ref_ptr<osg::Geode> floor = floorQuad(1.5f);
     const lumis::MaterialDefinition& lambert = library.at("lambert");
     if (name == "shadow_catcher") {
         // The catcher is the floor: the sphere (lambert) casts its shadow on it.
-        floor->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(material, {"SHADOWS"}));
-        lumis::applyParameters(*floor->getOrCreateStateSet(), material, {});
-        floor->getOrCreateStateSet()->setMode(GL_BLEND, osg::StateAttribute::ON);
-        floor->setNodeMask(lumis::kReceivesShadowMask);
-        rig->addChild(floor);
+        rig->addChild(lumis::makeShadowCatcher(material, 0.0, 3.0));
         sphere->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(lambert, {"SHADOWS"}));
         lumis::applyParameters(*sphere->getOrCreateStateSet(), lambert, {});
     } else {
