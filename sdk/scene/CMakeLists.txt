@@ -24,6 +24,7 @@ add_library(lumis_scene
   nodes/local_probe.cpp
   nodes/video_background.cpp
   nodes/shadow_catcher.cpp
+  nodes/horizontal_plane.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
 )

@@ -3,6 +3,7 @@
 #include "scene/composite/ar_compositor.hpp"
 #include "scene/gltf/gltf_loader.hpp"
 #include "scene/materials/material_program.hpp"
+#include "scene/nodes/horizontal_plane.hpp"
 #include "scene/nodes/light_rig.hpp"
 
 #include <gtest/gtest.h>
@@ -15,25 +16,6 @@
 #include <osg/Geometry>
 
 namespace {
-
-osg::ref_ptr<osg::Geode> floorQuad(float half)
-{
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    v->push_back({-half, -half, 0.0f});
-    v->push_back({half, -half, 0.0f});
-    v->push_back({half, half, 0.0f});
-    v->push_back({-half, half, 0.0f});
-    osg::ref_ptr<osg::Vec3Array> n = new osg::Vec3Array;
-    for (int k = 0; k < 4; ++k)
-        n->push_back({0.0f, 0.0f, 1.0f});
-    g->setVertexArray(v);
-    g->setNormalArray(n, osg::Array::BIND_PER_VERTEX);
-    g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, 4));
-    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-    geode->addDrawable(g);
-    return geode;
-}
 
 struct ArScene {
     osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
@@ -51,7 +33,7 @@ struct ArScene {
         root->addUniform(new osg::Uniform("u_linear_output", true));
         const osg::Vec3 eye(0.6f, -1.2f, 0.8f);
         root->addUniform(new osg::Uniform("u_camera_position", eye));
-        floor = floorQuad(2.0f);
+        floor = lumis::makeHorizontalPlane(0.0, 4.0);
         rig->addChild(floor);
         sphere = lumis::loadGltf(std::string(LUMIS_DATA_DIR) + "/models/sphere.glb");
         rig->addChild(sphere);

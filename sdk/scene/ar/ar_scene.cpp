@@ -9,6 +9,7 @@
 #include "scene/gltf/gltf_loader.hpp"
 #include "scene/materials/material_program.hpp"
 #include "scene/nodes/environment_probe.hpp"
+#include "scene/nodes/horizontal_plane.hpp"
 #include "scene/nodes/light_rig.hpp"
 #include "scene/nodes/shadowed_scene.hpp"
 
@@ -68,23 +69,6 @@ const json& field(const std::string& file, const json& j, const std::string& pat
 double msSince(std::chrono::steady_clock::time_point t)
 {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-osg::ref_ptr<osg::Geode> floorPlane(double z, double size)
-{
-    const auto h = static_cast<float>(size / 2), zf = static_cast<float>(z);
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array, n = new osg::Vec3Array;
-    for (const osg::Vec3& p : {osg::Vec3(-h, -h, zf), osg::Vec3(h, -h, zf), osg::Vec3(h, h, zf), osg::Vec3(-h, h, zf)}) {
-        v->push_back(p);
-        n->push_back({0.0f, 0.0f, 1.0f});
-    }
-    g->setVertexArray(v);
-    g->setNormalArray(n, osg::Array::BIND_PER_VERTEX);
-    g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, 4));
-    osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-    geode->addDrawable(g);
-    return geode;
 }
 
 // OpenCV pose and intrinsics → OSG view and projection (row-vector matrices). OpenCV's camera
@@ -242,7 +226,7 @@ ArRenderResult renderArScene(const ArScene& scene, int width, int height)
 
     // The real floor, modelled for differential rendering: receives the objects' shadows.
     const MaterialDefinition& lambert = material("lambert", "$.catcher");
-    osg::ref_ptr<osg::Geode> floor = floorPlane(scene.catcher_z, scene.catcher_size);
+    osg::ref_ptr<osg::Geode> floor = makeHorizontalPlane(scene.catcher_z, scene.catcher_size);
     floor->getOrCreateStateSet()->setAttributeAndModes(buildProgram(lambert, {"SHADOWS"}));
     applyParameters(*floor->getOrCreateStateSet(), lambert,
                     resolveParameters(lambert, {{"albedo", {scene.catcher_albedo.x, scene.catcher_albedo.y, scene.catcher_albedo.z}}},
