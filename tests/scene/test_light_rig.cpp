@@ -18,14 +18,7 @@ namespace {
 
 using lumis::test::directionFromDegrees;
 
-lumis::Light makeLight(const glm::dvec3& direction, double irradiance)
-{
-    lumis::Light l;
-    l.direction = direction;
-    l.irradiance_rgb = glm::dvec3(irradiance);
-    l.irradiance = irradiance;
-    return l;
-}
+using lumis::test::makeLight;
 
 void update(osg::Node& node)
 {

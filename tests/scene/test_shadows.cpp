@@ -34,14 +34,7 @@ constexpr double kPi = 3.14159265358979;
 constexpr double kRadius = 0.15; // sphere.glb
 constexpr float kHalfPlane = 2.0f;
 
-lumis::Light makeLight(const glm::dvec3& direction, double irradiance)
-{
-    lumis::Light l;
-    l.direction = direction;
-    l.irradiance_rgb = glm::dvec3(irradiance);
-    l.irradiance = irradiance;
-    return l;
-}
+using lumis::test::makeLight;
 
 // A kHalfPlane·2 square at z = 0 facing +Z, with the attributes the surface materials read.
 osg::ref_ptr<osg::Geometry> makeGroundPlane()

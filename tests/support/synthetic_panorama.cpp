@@ -531,4 +531,13 @@ glm::dvec3 directionFromDegrees(double azimuth_deg, double elevation_deg)
     return equirect::directionFromAngles(equirect::radians(azimuth_deg), equirect::radians(elevation_deg));
 }
 
+Light makeLight(const glm::dvec3& direction, double irradiance)
+{
+    Light l;
+    l.direction = direction;
+    l.irradiance_rgb = glm::dvec3(irradiance);
+    l.irradiance = irradiance;
+    return l;
+}
+
 } // namespace lumis::test

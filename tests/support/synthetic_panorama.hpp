@@ -3,6 +3,7 @@
 // Every pixel's value is the exact average over the pixel's footprint on the sphere
 // (supersampled), so a disc light's radiance-weighted centroid is its true direction.
 #include "core/image/panorama.hpp"
+#include "core/lights/light_estimate.hpp"
 
 #include <glm/vec3.hpp>
 
@@ -44,6 +45,9 @@ Panorama toLowDynamicRange(const Panorama& hdr, double exposure = 1.0);
 
 // Angle between two directions in degrees (robust near 0 and 180°).
 double angleBetweenDeg(const glm::dvec3& a, const glm::dvec3& b);
+
+// A white estimated light of the given irradiance (a light rig's input in scene tests).
+Light makeLight(const glm::dvec3& direction, double irradiance);
 
 // Unit direction from azimuth/elevation in degrees (lumis convention).
 glm::dvec3 directionFromDegrees(double azimuth_deg, double elevation_deg);
