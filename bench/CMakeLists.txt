@@ -11,3 +11,6 @@ target_compile_definitions(lights_report PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DI
 add_executable(bench_environment bench_environment.cpp)
 target_link_libraries(bench_environment PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core
                       opencv_imgproc lumis_warnings)
+
+add_executable(bench_stitch bench_stitch.cpp)
+target_link_libraries(bench_stitch PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core lumis_warnings)

@@ -7,6 +7,7 @@ namespace lumis::cli {
 int lightsCommand(std::span<char* const> args);
 int cubemapCommand(std::span<char* const> args);
 int shCommand(std::span<char* const> args);
+int liveCommand(std::span<char* const> args);
 int renderCommand(std::span<char* const> args); // needs the scene layer
 
 } // namespace lumis::cli

@@ -19,6 +19,8 @@ constexpr const char* kUsage =
     "         write the panorama as six cube-map faces\n"
     "  sh PANO [--json]\n"
     "         print the order-2 spherical-harmonic coefficients of the panorama\n"
+    "  live (--pano-device DEV | --pano-video FILE) [--ar-device DEV | --ar-video FILE] [--scene SCENE.json] [--stats]\n"
+    "         run the live pipeline: one JSON line per frame, computing only what the scene uses\n"
     "  render SCENE.json --out FRAME.png [--size WxH]\n"
     "         render an AR scene offscreen and write the composite (with the scene layer)\n"
     "run 'lumis COMMAND --help' for a command's options\n";
@@ -39,6 +41,8 @@ int main(int argc, char** argv)
             return lumis::cli::cubemapCommand(rest);
         if (std::strcmp(argv[1], "sh") == 0)
             return lumis::cli::shCommand(rest);
+        if (std::strcmp(argv[1], "live") == 0)
+            return lumis::cli::liveCommand(rest);
 #ifdef LUMIS_HAVE_SCENE
         if (std::strcmp(argv[1], "render") == 0)
             return lumis::cli::renderCommand(rest);

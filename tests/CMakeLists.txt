@@ -4,7 +4,8 @@ file(GLOB LUMIS_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.
 add_executable(lumis_core_tests ${LUMIS_CORE_TESTS})
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(lumis_core_tests PRIVATE lumis::core lumis_test_support GTest::gtest_main
-                      opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json lumis_warnings)
+                      opencv_imgcodecs opencv_imgproc opencv_videoio opencv_calib3d opencv_aruco
+                      nlohmann_json::nlohmann_json lumis_warnings)
 target_compile_definitions(lumis_core_tests PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}")
 
 include(GoogleTest)
@@ -13,6 +14,14 @@ gtest_discover_tests(lumis_core_tests DISCOVERY_TIMEOUT 60)
 # The command-line front end, as users run it.
 add_test(NAME cli.lights_json COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis>
          -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_lights_cli.cmake)
+
+# `lumis live` end to end on recordings with ground truth made by live_fixture.
+add_executable(live_fixture tools/live_fixture.cpp)
+target_link_libraries(live_fixture PRIVATE lumis::core lumis_test_support nlohmann_json::nlohmann_json
+                      opencv_aruco opencv_videoio opencv_imgproc lumis_warnings)
+add_test(NAME cli.live COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:live_fixture>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_live -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live_cli.cmake)
+set_tests_properties(cli.live PROPERTIES TIMEOUT 600)
 
 # Documentation snippets are compiled and run.
 add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)

@@ -1,6 +1,15 @@
-# lumis::core — images, the sphere, light estimation, environment (IBL). GLM + OpenCV only: no OpenGL, no OSG.
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+# lumis::core — images, the sphere, light estimation, environment (IBL), capture, tracking and the
+# frame pipeline. GLM + OpenCV + V4L2 only: no OpenGL, no OSG.
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco)
 find_package(glm REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(V4L2 REQUIRED IMPORTED_TARGET libv4l2)
+
+# The live part: one folder per capability, every source in it belongs to the library.
+file(GLOB LUMIS_CORE_LIVE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/capture/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/tracking/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
 
 add_library(lumis_core
   environment/cube_map.cpp
@@ -22,11 +31,13 @@ add_library(lumis_core
   lights/sphere_detector.cpp
   lights/thesis_detector.cpp
   lights/light_properties.cpp
+  ${LUMIS_CORE_LIVE_SOURCES}
 )
 add_library(lumis::core ALIAS lumis_core)
 target_include_directories(lumis_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sdk> $<INSTALL_INTERFACE:include/lumis>)
 set_target_properties(lumis_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(lumis_core
   PUBLIC glm::glm opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:lumis_warnings>)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco PkgConfig::V4L2
+          $<BUILD_INTERFACE:lumis_warnings>)
 target_compile_features(lumis_core PUBLIC cxx_std_20)

@@ -14,6 +14,7 @@ target_link_libraries(lumis_osg INTERFACE ${OPENSCENEGRAPH_LIBRARIES} OpenGL::GL
 add_library(lumis_scene
   render/headless_context.cpp
   render/offscreen_renderer.cpp
+  render/pinhole_projection.cpp
   gltf/gltf_loader.cpp
   gltf/tangent_space.cpp
   materials/material_definition.cpp
@@ -27,6 +28,7 @@ add_library(lumis_scene
   nodes/horizontal_plane.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
+  live/live_ar_scene.cpp
 )
 add_library(lumis::scene ALIAS lumis_scene)
 target_include_directories(lumis_scene PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sdk> $<INSTALL_INTERFACE:include/lumis>)

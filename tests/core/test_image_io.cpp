@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "core/image/color.hpp"
 #include "core/image/image_io.hpp"
+#include "support/temp_dir.hpp"
 #include "core/image/panorama.hpp"
 #include "core/sphere/equirect.hpp"
 
@@ -27,38 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory under the system temp dir, removed with everything in it at the end.
-class TempDir {
-public:
-    TempDir()
-    {
-        std::random_device rd;
-        std::mt19937_64 rng((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-        for (int attempt = 0; attempt < 100; ++attempt) {
-            const fs::path candidate =
-                fs::temp_directory_path() / ("lumis_test_image_io_" + std::to_string(rng()));
-            std::error_code ec;
-            if (fs::create_directory(candidate, ec)) {
-                path_ = candidate;
-                return;
-            }
-        }
-        throw std::runtime_error("cannot create a temporary directory");
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
+using lumis::test::TempDir;
 
 // The IEC 61966-2-1 decode in double precision, the reference for the float tables.
 double srgbDecodeReference(double c)

@@ -5,25 +5,14 @@
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
 #include "core/lights/detect_incident_lights.hpp"
-#include "scene/composite/ar_compositor.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/environment_probe.hpp"
-#include "scene/nodes/horizontal_plane.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/nodes/shadowed_scene.hpp"
+#include "scene/live/live_ar_scene.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
-#include <osg/Geode>
-#include <osg/Geometry>
-#include <osg/MatrixTransform>
-#include <osgShadow/ShadowedScene>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 namespace lumis {
 namespace {
@@ -69,29 +58,6 @@ const json& field(const std::string& file, const json& j, const std::string& pat
 double msSince(std::chrono::steady_clock::time_point t)
 {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-// OpenCV pose and intrinsics → OSG view and projection (row-vector matrices). OpenCV's camera
-// looks along +Z with +Y down; OSG's eye space looks along −Z with +Y up.
-void cameraMatrices(const PinholeCamera& c, int width, int height, osg::Matrixd& view, osg::Matrixd& projection)
-{
-    const double flip[3] = {1.0, -1.0, -1.0};
-    view.makeIdentity();
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j)
-            view(j, i) = flip[i] * c.rotation[j][i]; // glm is column-major: rotation[col][row]
-        view(3, i) = flip[i] * c.translation[i];
-    }
-    const double sx = static_cast<double>(width) / c.width, sy = static_cast<double>(height) / c.height;
-    const double fx = c.fx * sx, fy = c.fy * sy, cx = (c.cx + 0.5) * sx, cy = (c.cy + 0.5) * sy;
-    const double n = 0.02, f = 100.0;
-    const double p[4][4] = {{2 * fx / width, 0, 1 - 2 * cx / width, 0},
-                            {0, 2 * fy / height, 2 * cy / height - 1, 0},
-                            {0, 0, -(f + n) / (f - n), -2 * f * n / (f - n)},
-                            {0, 0, -1, 0}};
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-            projection(j, i) = p[i][j];
 }
 
 } // namespace
@@ -188,16 +154,6 @@ ArScene loadArScene(const std::string& path, const std::string& default_material
 ArRenderResult renderArScene(const ArScene& scene, int width, int height)
 {
     ArRenderResult result;
-    const int w = width > 0 ? width : scene.camera.width;
-    const int h = height > 0 ? height : scene.camera.height;
-    const auto library = loadMaterialLibrary(scene.materials);
-    const auto material = [&](const std::string& name, const std::string& where) -> const MaterialDefinition& {
-        const auto it = library.find(name);
-        if (it == library.end())
-            throw Error(scene.file + ": " + where + ".material: no material '" + name + "' in " + scene.materials);
-        return it->second;
-    };
-
     auto t = std::chrono::steady_clock::now();
     const Panorama pano = loadPanorama(scene.panorama);
     result.estimate = detectIncidentLights(pano);
@@ -213,64 +169,26 @@ ArRenderResult renderArScene(const ArScene& scene, int width, int height)
     result.timing.environment_ms = msSince(t);
 
     t = std::chrono::steady_clock::now();
-    osg::ref_ptr<LightRig> rig = new LightRig;
-    rig->setEstimate(result.estimate);
-    EnvironmentProbe probe;
-    probe.update(cube, &chain);
-    osg::StateSet* root_state = rig->getOrCreateStateSet();
-    probe.apply(*root_state);
-    const glm::dvec3 centre = -glm::transpose(scene.camera.rotation) * scene.camera.translation;
-    root_state->addUniform(new osg::Uniform("u_camera_position", osg::Vec3(static_cast<float>(centre.x), static_cast<float>(centre.y),
-                                                                          static_cast<float>(centre.z))));
-    root_state->addUniform(new osg::Uniform("u_linear_output", true));
-
-    // The real floor, modelled for differential rendering: receives the objects' shadows.
-    const MaterialDefinition& lambert = material("lambert", "$.catcher");
-    osg::ref_ptr<osg::Geode> floor = makeHorizontalPlane(scene.catcher_z, scene.catcher_size);
-    floor->getOrCreateStateSet()->setAttributeAndModes(buildProgram(lambert, {"SHADOWS"}));
-    applyParameters(*floor->getOrCreateStateSet(), lambert,
-                    resolveParameters(lambert, {{"albedo", {scene.catcher_albedo.x, scene.catcher_albedo.y, scene.catcher_albedo.z}}},
-                                      scene.file + ": $.catcher"));
-    floor->setNodeMask(kReceivesShadowMask);
-    rig->addChild(floor);
-
-    osg::ref_ptr<osg::Group> virtual_root = new osg::Group;
-    virtual_root->setNodeMask(kCastsShadowMask | kReceivesShadowMask);
-    for (const SceneObject& o : scene.objects) {
-        const MaterialDefinition& m = material(o.material, o.json_path);
-        std::set<std::string> variant(o.variant.begin(), o.variant.end());
-        if (std::find(m.defines.begin(), m.defines.end(), "SHADOWS") != m.defines.end())
-            variant.insert("SHADOWS");
-        osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
-        const glm::dvec3 r = o.rotation_deg * (osg::PI / 180.0);
-        placed->setMatrix(osg::Matrixd::scale(o.scale, o.scale, o.scale) *
-                          osg::Matrixd::rotate(r.x, osg::X_AXIS, r.y, osg::Y_AXIS, r.z, osg::Z_AXIS) *
-                          osg::Matrixd::translate(o.position.x, o.position.y, o.position.z));
-        osg::ref_ptr<osg::Node> model = loadGltf(o.model);
-        placed->addChild(model);
-        osg::StateSet* state = placed->getOrCreateStateSet();
-        state->setAttributeAndModes(buildProgram(m, variant));
-        applyParameters(*state, m, resolveParameters(m, o.parameters, scene.file + ": " + o.json_path + ".parameters"));
-        virtual_root->addChild(placed);
-    }
-    rig->addChild(virtual_root);
-    osg::ref_ptr<osgShadow::ShadowedScene> shadowed = makeShadowedScene(rig.get());
-
-    OffscreenRenderer renderer(w, h);
-    renderer.setScene(shadowed.get());
-    osg::Matrixd view, projection;
-    cameraMatrices(scene.camera, w, h, view, projection);
-    renderer.setCamera(view, projection);
+    LiveArScene live(scene, width, height);
+    live.setLights(result.estimate, result.estimate.ambient_sh);
+    live.setEnvironment(cube, &chain);
+    live.setCamera(scene.camera);
     cv::Mat camera = readLinearImage(scene.frame).rgb;
-    if (camera.cols != w || camera.rows != h)
-        cv::resize(camera, camera, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+    // Objects lit by the image around them get their local sample from the frame (taken at the
+    // camera's own resolution, which the intrinsics refer to).
+    cv::Mat at_camera_size = camera;
+    if (camera.cols != scene.camera.width || camera.rows != scene.camera.height)
+        cv::resize(camera, at_camera_size, cv::Size(scene.camera.width, scene.camera.height), 0, 0, cv::INTER_AREA);
+    for (const LocalSampleRequest& request : live.demand(false).local_samples) {
+        const auto sample = sampleAroundObject(at_camera_size, scene.camera, request.bounds);
+        live.setLocalSample(request.object_id, sample ? &*sample : nullptr);
+    }
     result.timing.upload_ms = msSince(t);
 
-    ArCompositor compositor(renderer, floor.get(), virtual_root.get());
-    compositor.render(camera); // first frame: programs compile, the shadow map settles
-    const ArFrame frame = compositor.render(camera);
+    live.render(camera); // first frame: programs compile, the shadow map settles
+    const ArFrame frame = live.render(camera);
     result.timing.draw_ms = frame.render_ms;
-    result.timing.readback_ms = renderer.lastTiming().readback_ms * 3.0; // three passes
+    result.timing.readback_ms = live.lastRenderTiming().readback_ms * 3.0; // three passes
     result.timing.composite_ms = frame.composite_ms;
     result.composite = frame.composite;
     result.with_virtual = frame.with_virtual;

@@ -88,6 +88,20 @@ void checkRange(const std::string& file, const std::string& path, const Material
     }
 }
 
+std::set<std::string> readInputs(const std::string& file, const std::string& path, const json& list)
+{
+    if (!list.is_array())
+        fail(file, path, "expected an array of input names");
+    std::set<std::string> inputs;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::string where = path + "[" + std::to_string(k) + "]";
+        if (!list[k].is_string() || !kMaterialInputs.count(list[k].get<std::string>()))
+            fail(file, where, "unknown input (expected lights, ambient_sh, environment, glossy_environment or local_sample)");
+        inputs.insert(list[k].get<std::string>());
+    }
+    return inputs;
+}
+
 void requireKeys(const std::string& file, const std::string& path, const json& j, const std::set<std::string>& allowed)
 {
     for (const auto& [key, value] : j.items())
@@ -118,7 +132,7 @@ MaterialDefinition loadMaterialDefinition(const std::string& json_path)
     }
     if (!j.is_object())
         fail(json_path, "$", "expected an object");
-    requireKeys(json_path, "$", j, {"name", "description", "vertex", "fragment", "defines", "exclusive", "parameters"});
+    requireKeys(json_path, "$", j, {"name", "description", "vertex", "fragment", "defines", "exclusive", "inputs", "define_inputs", "parameters"});
     MaterialDefinition m;
     m.file = json_path;
     const std::filesystem::path folder = std::filesystem::path(json_path).parent_path();
@@ -156,6 +170,16 @@ MaterialDefinition loadMaterialDefinition(const std::string& json_path)
                 names.push_back(group[k].get<std::string>());
             }
             m.exclusive.push_back(names);
+        }
+    }
+    m.inputs = readInputs(json_path, "$.inputs", j.contains("inputs") ? j["inputs"] : json::array());
+    if (j.contains("define_inputs")) {
+        if (!j["define_inputs"].is_object())
+            fail(json_path, "$.define_inputs", "expected an object: define name → array of inputs");
+        for (const auto& [define, list] : j["define_inputs"].items()) {
+            if (std::find(m.defines.begin(), m.defines.end(), define) == m.defines.end())
+                fail(json_path, "$.define_inputs." + define, "not one of the material's defines");
+            m.define_inputs[define] = readInputs(json_path, "$.define_inputs." + define, list);
         }
     }
     if (!j.contains("parameters") || !j["parameters"].is_array())
@@ -238,6 +262,19 @@ std::map<std::string, ParameterValue> resolveParameters(const MaterialDefinition
         resolved[name] = v;
     }
     return resolved;
+}
+
+std::set<std::string> materialInputs(const MaterialDefinition& material, const std::set<std::string>& variant)
+{
+    std::set<std::string> inputs = material.inputs;
+    for (const std::string& define : variant) {
+        const auto it = material.define_inputs.find(define);
+        if (it != material.define_inputs.end())
+            inputs.insert(it->second.begin(), it->second.end());
+    }
+    if (variant.count("IBL_LOCAL") && (inputs.erase("environment") + inputs.erase("glossy_environment")) > 0)
+        inputs.insert("local_sample");
+    return inputs;
 }
 
 } // namespace lumis

@@ -5,6 +5,7 @@
 #include <glm/vec4.hpp>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,23 @@ struct MaterialDefinition {
     std::vector<std::string> defines;   // optional features (#define) a variant may switch on
     std::vector<std::vector<std::string>> exclusive; // groups of defines of which a variant has at most one
     std::vector<MaterialParameter> parameters;
+    // What the shaders read from the live estimate, so the frame pipeline computes only that
+    // (docs/live.md): any of kMaterialInputs, always, and per define when it is switched on.
+    std::set<std::string> inputs;
+    std::map<std::string, std::set<std::string>> define_inputs;
 
     const MaterialParameter* find(const std::string& parameter) const;
 };
+
+// The input names a definition may declare: direct lights, the ambient SH, a sharp environment
+// cube, the prefiltered (glossy) environment chain, the object's local sample.
+inline const std::set<std::string> kMaterialInputs = {"lights", "ambient_sh", "environment", "glossy_environment",
+                                                      "local_sample"};
+
+// The inputs a variant reads: the material's own plus those of its defines. IBL_LOCAL sends
+// every environment lookup to the local sample (materials/shaders/common.glsl), so with it an
+// environment input becomes "local_sample".
+std::set<std::string> materialInputs(const MaterialDefinition& material, const std::set<std::string>& variant);
 
 // Reads and checks a definition: known keys, types, defaults inside ranges, shader files exist.
 // Throws lumis::Error naming the file and the JSON path of the problem (e.g.

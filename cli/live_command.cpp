@@ -1,0 +1,361 @@
+// `lumis live`: the live pipeline on cameras or recordings (docs/live.md). One JSON line per
+// frame on stdout (lights with stable ids, pose, the time of every stage that ran); --stats
+// prints the stage table to stderr at the end, so stdout stays parseable.
+#include "cli_args.hpp"
+#include "command.hpp"
+#include "sh_json.hpp"
+#include "core/capture/frame_source.hpp"
+#include "core/capture/v4l2_source.hpp"
+#include "core/error.hpp"
+#include "core/image/image_io.hpp"
+#include "core/pipeline/frame_pipeline.hpp"
+#ifdef LUMIS_HAVE_SCENE
+#include "scene/live/live_ar_scene.hpp"
+#endif
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+
+namespace lumis::cli {
+namespace {
+
+constexpr const char* kLiveUsage =
+    "usage: lumis live (--pano-device DEV | --pano-video FILE) [options]\n"
+    "  --pano-device DEV     360° camera (V4L2, e.g. /dev/video0)\n"
+    "  --pano-video FILE     360° recording: a video, an image sequence (dir or pattern with %d) or an image\n"
+    "  --dual-fisheye CALIB  the 360° stream is two fisheye images: stitch with this calibration (YAML/JSON)\n"
+    "  --ar-device DEV | --ar-video FILE   the AR camera\n"
+    "  --intrinsics FILE     the AR camera's OpenCV calibration (needed for its pose)\n"
+    "  --marker-length M     printed ArUco marker side in metres (default 0.15); --marker-id N (default any)\n"
+    "  --scene SCENE.json    the AR scene: its materials decide what is computed (scene layer)\n"
+    "  --uses LIST           without a scene: what to compute, from lights,ambient_sh,environment,\n"
+    "                        glossy_environment,pose or 'all' (default lights,ambient_sh)\n"
+    "  --every STAGE=N       run a stage every N frames (e.g. --every cube_map=4; repeatable)\n"
+    "  --change-threshold MEAN,PEAK  keep lights/SH/cube while the 360° frame changed by less\n"
+    "                        (default 0.01,0.25; 0,0 = always recompute)\n"
+    "  --no-filter           report raw detections (no ids, smoothing or hysteresis)\n"
+    "  --frames N            stop after N frames (default: until the stream ends)\n"
+    "  --size WxH            device capture size; --rate HZ device rate\n"
+    "  --render-out DIR      with --scene: write each frame's composite as DIR/frame_NNNNN.png\n"
+    "  --render-size WxH     composite size (default: the scene camera's)\n"
+    "  --stats               print the stage table (runs, skips, mean, p95) to stderr at the end\n"
+    "  --quiet               no per-frame JSON lines\n";
+
+int usage(const std::string& message) { return usageError("live", message, kLiveUsage); }
+
+bool parseSize(const std::string& v, int& w, int& h)
+{
+    const auto x = v.find('x');
+    return x != std::string::npos && parseWholeNumber(v.substr(0, x), w) && parseWholeNumber(v.substr(x + 1), h) && w >= 16 &&
+           h >= 16 && w <= 16384 && h <= 16384;
+}
+
+bool stageFromName(const std::string& name, Stage& stage)
+{
+    for (std::size_t s = 0; s < kStageCount; ++s)
+        if (name == toString(static_cast<Stage>(s))) {
+            stage = static_cast<Stage>(s);
+            return true;
+        }
+    return false;
+}
+
+bool parseUses(const std::string& list, PipelineDemand& demand)
+{
+    std::stringstream in(list);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        if (item == "lights")
+            demand.lights = true;
+        else if (item == "ambient_sh")
+            demand.ambient_sh = true;
+        else if (item == "environment")
+            demand.environment = true;
+        else if (item == "glossy_environment")
+            demand.glossy_environment = true;
+        else if (item == "pose")
+            demand.camera_pose = demand.ar_frame = true;
+        else if (item == "all")
+            demand.lights = demand.ambient_sh = demand.environment = demand.glossy_environment = demand.camera_pose =
+                demand.ar_frame = true;
+        else
+            return false;
+    }
+    return true;
+}
+
+const char* stateName(TrackingState s)
+{
+    switch (s) {
+    case TrackingState::NeverSeen: return "never_seen";
+    case TrackingState::Tracking: return "tracking";
+    case TrackingState::Lost: return "lost";
+    }
+    return "?";
+}
+
+nlohmann::json frameJson(const FrameOutputs& out)
+{
+    nlohmann::json lights = nlohmann::json::array();
+    for (std::size_t k = 0; k < out.lights.lights.size(); ++k) {
+        const Light& l = out.lights.lights[k];
+        lights.push_back({{"id", out.light_ids[k]},
+                          {"direction", {l.direction.x, l.direction.y, l.direction.z}},
+                          {"azimuth_deg", l.azimuth_deg},
+                          {"elevation_deg", l.elevation_deg},
+                          {"color", {l.color.r, l.color.g, l.color.b}},
+                          {"irradiance", l.irradiance},
+                          {"angular_radius_deg", l.angular_radius_deg},
+                          {"shadow_softness", l.shadow_softness}});
+    }
+    nlohmann::json timings = nlohmann::json::object();
+    for (std::size_t s = 0; s < kStageCount; ++s)
+        if (out.stage_ms[s] >= 0.0)
+            timings[toString(static_cast<Stage>(s))] = out.stage_ms[s];
+    nlohmann::json j = {{"frame", out.frame_index},
+                        {"timestamp_s", out.timestamp_s},
+                        {"lights_updated", out.lights_updated},
+                        {"lights", lights},
+                        {"cube_faces_rebuilt", out.cube_faces_rebuilt},
+                        {"timings_ms", timings}};
+    if (out.sh_updated)
+        j["ambient_sh"] = shToJson(out.sh);
+    if (out.tracking) {
+        const TrackingResult& t = *out.tracking;
+        const glm::dvec3 c = t.cameraCentre();
+        j["pose"] = {{"state", stateName(t.state)},
+                     {"marker_id", t.marker_id},
+                     {"camera_centre", {c.x, c.y, c.z}},
+                     {"reprojection_error_px", t.reprojection_error_px},
+                     {"frames_since_seen", t.frames_since_seen}};
+    }
+    return j;
+}
+
+void printStageTable(const FramePipeline& pipeline, double wall_ms)
+{
+    std::fprintf(stderr, "%-16s %8s %10s %10s %10s %10s\n", "stage", "runs", "skip:every", "skip:same", "mean ms", "p95 ms");
+    double per_frame = 0.0;
+    for (std::size_t s = 0; s < kStageCount; ++s) {
+        const StageStats st = pipeline.stats(static_cast<Stage>(s));
+        std::fprintf(stderr, "%-16s %8lld %10lld %10lld %10.3f %10.3f\n", toString(static_cast<Stage>(s)), st.runs, st.skipped_interval,
+                     st.skipped_unchanged, st.mean_ms, st.p95_ms);
+        per_frame += st.total_ms;
+    }
+    const double frames = static_cast<double>(std::max<long long>(1, pipeline.framesProcessed()));
+    std::fprintf(stderr, "%lld frames; pipeline %.3f ms per frame (sum of stages); wall %.3f ms per frame (with reading)\n",
+                 pipeline.framesProcessed(), per_frame / frames, wall_ms / frames);
+}
+
+struct Stream {
+    std::unique_ptr<FrameSource> source;
+    Frame frame;
+    bool ended = false;
+    // Reads the next frame; false when there is none this time (end, timeout, reconnecting).
+    bool next(const char* what)
+    {
+        if (!source || ended)
+            return false;
+        const ReadStatus status = source->read(frame, 2000);
+        if (status == ReadStatus::Ok)
+            return true;
+        if (status == ReadStatus::EndOfStream)
+            ended = true;
+        else
+            std::fprintf(stderr, "lumis live: %s: %s (%s)\n", what, toString(status), source->describe().c_str());
+        return false;
+    }
+};
+
+} // namespace
+
+int liveCommand(std::span<char* const> args)
+{
+    std::string pano_location, ar_location, calibration, intrinsics, scene_path, render_out;
+    bool pano_is_device = false, ar_is_device = false, stats = false, quiet = false, uses_given = false;
+    long long max_frames = -1;
+    int render_w = 0, render_h = 0;
+    SourceOptions device_options;
+    FramePipelineOptions options;
+    PipelineDemand uses;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        const std::string a = args[k];
+        const auto value = [&](std::string& v) {
+            if (k + 1 >= args.size())
+                return false;
+            v = args[++k];
+            return true;
+        };
+        std::string v;
+        if (a == "--help" || a == "-h") {
+            std::fputs(kLiveUsage, stdout);
+            return 0;
+        } else if (a == "--pano-device" || a == "--pano-video") {
+            if (!value(pano_location))
+                return usage(a + " needs a value");
+            pano_is_device = a == "--pano-device";
+        } else if (a == "--ar-device" || a == "--ar-video") {
+            if (!value(ar_location))
+                return usage(a + " needs a value");
+            ar_is_device = a == "--ar-device";
+        } else if (a == "--dual-fisheye") {
+            if (!value(calibration))
+                return usage("--dual-fisheye needs a calibration file");
+        } else if (a == "--intrinsics") {
+            if (!value(intrinsics))
+                return usage("--intrinsics needs a calibration file");
+        } else if (a == "--marker-length") {
+            if (!value(v) || !parseNumber(v, options.marker.marker_length_m) || !(options.marker.marker_length_m > 0.0))
+                return usage("--marker-length needs a positive length in metres");
+        } else if (a == "--marker-id") {
+            if (!value(v) || !parseWholeNumber(v, options.marker.marker_id))
+                return usage("--marker-id needs a marker number");
+        } else if (a == "--scene") {
+            if (!value(scene_path))
+                return usage("--scene needs a scene file");
+        } else if (a == "--uses") {
+            if (!value(v) || !parseUses(v, uses))
+                return usage("--uses needs a list of lights, ambient_sh, environment, glossy_environment, pose or all");
+            uses_given = true;
+        } else if (a == "--every") {
+            Stage stage{};
+            int n = 0;
+            const auto eq = value(v) ? v.find('=') : std::string::npos;
+            if (eq == std::string::npos || !stageFromName(v.substr(0, eq), stage) || !parseWholeNumber(v.substr(eq + 1), n) || n < 1)
+                return usage("--every needs STAGE=N with a stage name from the table and N ≥ 1, got '" + v + "'");
+            options.interval[static_cast<std::size_t>(stage)] = n;
+        } else if (a == "--change-threshold") {
+            const auto comma = value(v) ? v.find(',') : std::string::npos;
+            if (comma == std::string::npos || !parseNumber(v.substr(0, comma), options.change_mean_threshold) ||
+                !parseNumber(v.substr(comma + 1), options.change_peak_threshold) || options.change_mean_threshold < 0.0 ||
+                options.change_peak_threshold < 0.0)
+                return usage("--change-threshold needs MEAN,PEAK (numbers ≥ 0), got '" + v + "'");
+        } else if (a == "--no-filter") {
+            options.filter_lights = false;
+        } else if (a == "--frames") {
+            int n = 0;
+            if (!value(v) || !parseWholeNumber(v, n) || n < 1)
+                return usage("--frames needs a count ≥ 1");
+            max_frames = n;
+        } else if (a == "--size") {
+            if (!value(v) || !parseSize(v, device_options.width, device_options.height))
+                return usage("--size needs WxH");
+        } else if (a == "--rate") {
+            if (!value(v) || !parseNumber(v, device_options.rate_hz) || !(device_options.rate_hz > 0.0))
+                return usage("--rate needs a positive frame rate");
+        } else if (a == "--render-out") {
+            if (!value(render_out))
+                return usage("--render-out needs a folder");
+        } else if (a == "--render-size") {
+            if (!value(v) || !parseSize(v, render_w, render_h))
+                return usage("--render-size needs WxH");
+        } else if (a == "--stats") {
+            stats = true;
+        } else if (a == "--quiet") {
+            quiet = true;
+        } else {
+            return usage("unknown option '" + a + "'");
+        }
+    }
+    if (pano_location.empty() && ar_location.empty())
+        return usage("give a 360° stream (--pano-device or --pano-video)");
+    if (!scene_path.empty() && uses_given)
+        return usage("--scene and --uses both say what to compute: give one");
+    if (!render_out.empty() && scene_path.empty())
+        return usage("--render-out needs --scene");
+
+    if (!calibration.empty())
+        options.dual_fisheye = readDualFisheyeCalibration(calibration);
+    if (!intrinsics.empty())
+        options.ar_intrinsics = readCameraIntrinsics(intrinsics);
+    const bool tracked = !ar_location.empty() && options.ar_intrinsics.has_value();
+
+    PipelineDemand demand;
+#ifdef LUMIS_HAVE_SCENE
+    std::unique_ptr<LiveArScene> scene;
+    cv::Mat still_ar_frame;
+#endif
+    if (!scene_path.empty()) {
+#ifdef LUMIS_HAVE_SCENE
+        const char* materials = std::getenv("LUMIS_MATERIALS");
+        const ArScene description = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
+        scene = std::make_unique<LiveArScene>(description, render_w, render_h);
+        demand = scene->demand(tracked);
+        if (ar_location.empty())
+            still_ar_frame = readLinearImage(description.frame).rgb;
+#else
+        throw Error("--scene needs lumis built with its scene layer (LUMIS_BUILD_SCENE=ON)");
+#endif
+    } else if (uses_given) {
+        demand = uses;
+    } else {
+        demand.lights = demand.ambient_sh = true;
+    }
+    if (demand.camera_pose && ar_location.empty())
+        return usage("computing the camera pose needs --ar-device or --ar-video");
+    if (demand.camera_pose && !options.ar_intrinsics)
+        return usage("computing the camera pose needs --intrinsics");
+    if (!render_out.empty())
+        std::filesystem::create_directories(render_out);
+
+    FramePipeline pipeline(options);
+    Stream pano, ar;
+    // --*-device always means V4L2 (any path); --*-video is whatever the location names.
+    const auto open = [&](const std::string& location, bool device) -> std::unique_ptr<FrameSource> {
+        if (location.empty())
+            return nullptr;
+        if (device)
+            return std::make_unique<V4l2Source>(location, device_options);
+        return openFrameSource(location, device_options);
+    };
+    pano.source = open(pano_location, pano_is_device);
+    ar.source = open(ar_location, ar_is_device);
+    if (pano.source)
+        std::fprintf(stderr, "lumis live: 360° %s\n", pano.source->describe().c_str());
+    if (ar.source)
+        std::fprintf(stderr, "lumis live: AR %s\n", ar.source->describe().c_str());
+
+    const auto start = std::chrono::steady_clock::now();
+    long long frames = 0;
+    while (max_frames < 0 || frames < max_frames) {
+        const bool have_pano = pano.next("360° camera");
+        const bool have_ar = ar.next("AR camera");
+        if (!have_pano && !have_ar) {
+            if ((!pano.source || pano.ended) && (!ar.source || ar.ended))
+                break;
+            continue; // a live device timed out or is reconnecting: try again
+        }
+        const FrameOutputs& out = pipeline.process(have_pano ? &pano.frame : nullptr, have_ar ? &ar.frame : nullptr, demand);
+        if (!quiet)
+            std::printf("%s\n", frameJson(out).dump().c_str());
+#ifdef LUMIS_HAVE_SCENE
+        if (scene) {
+            scene->apply(out);
+            if (!render_out.empty()) {
+                const cv::Mat& camera = out.ar_frame ? *out.ar_frame : still_ar_frame;
+                if (!camera.empty()) {
+                    const ArFrame composite = scene->render(camera);
+                    char name[32];
+                    std::snprintf(name, sizeof name, "frame_%05lld.png", out.frame_index);
+                    writeLinearImage((std::filesystem::path(render_out) / name).string(), composite.composite);
+                }
+            }
+        }
+#endif
+        ++frames;
+    }
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::fflush(stdout);
+    if (stats)
+        printStageTable(pipeline, wall_ms);
+    return 0;
+}
+
+} // namespace lumis::cli

@@ -1,0 +1,212 @@
+#include "core/capture/file_sources.hpp"
+
+#include "core/error.hpp"
+#include "core/image/image_io.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+
+namespace lumis {
+namespace {
+
+std::string lowerExtension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+bool isHdrFile(const std::string& path)
+{
+    const std::string ext = lowerExtension(path);
+    return ext == ".exr" || ext == ".hdr" || ext == ".pic";
+}
+
+std::string formatPattern(const std::string& pattern, int index)
+{
+    std::vector<char> buffer(pattern.size() + 32);
+    // The pattern comes from the user but is checked to hold exactly one integer conversion.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+    std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), index);
+#pragma GCC diagnostic pop
+    return buffer.data();
+}
+
+// Exactly one %d / %0Nd conversion and no other '%' (a user pattern goes into snprintf).
+bool isIntegerPattern(const std::string& pattern)
+{
+    int conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%')
+            continue;
+        std::size_t j = i + 1;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])))
+            ++j;
+        if (j >= pattern.size() || pattern[j] != 'd')
+            return false;
+        ++conversions;
+        i = j;
+    }
+    return conversions == 1;
+}
+
+std::vector<std::string> listSequence(const std::string& location)
+{
+    std::vector<std::string> files;
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(location, ec)) {
+        for (const auto& entry : fs::directory_iterator(location, ec))
+            if (entry.is_regular_file() && isImageFile(entry.path().string()))
+                files.push_back(entry.path().string());
+        std::sort(files.begin(), files.end());
+        return files;
+    }
+    if (!isIntegerPattern(location))
+        throw Error(location + ": an image sequence is a directory or a pattern with one %d (e.g. frames/%04d.exr)");
+    int first = fs::exists(formatPattern(location, 0), ec) ? 0 : 1;
+    for (int i = first;; ++i) {
+        std::string name = formatPattern(location, i);
+        if (!fs::exists(name, ec))
+            break;
+        files.push_back(std::move(name));
+    }
+    return files;
+}
+
+} // namespace
+
+bool isImageFile(const std::string& path)
+{
+    static const char* const kExtensions[] = {".exr", ".hdr", ".pic", ".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".pgm"};
+    const std::string ext = lowerExtension(path);
+    return std::any_of(std::begin(kExtensions), std::end(kExtensions), [&](const char* e) { return ext == e; });
+}
+
+Frame readImageFrame(const std::string& path)
+{
+    Frame frame;
+    if (isHdrFile(path)) {
+        LinearImage image = readLinearImage(path);
+        frame.data = image.rgb;
+        frame.format = PixelFormat::RgbFloat;
+    } else {
+        cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+        if (bgr.empty())
+            throw Error(path + ": cannot read the image (missing, unreadable or not an image)");
+        cv::cvtColor(bgr, frame.data, cv::COLOR_BGR2RGB);
+        frame.format = PixelFormat::Rgb8;
+    }
+    frame.width = frame.data.cols;
+    frame.height = frame.data.rows;
+    return frame;
+}
+
+// ---------------------------------------------------------------- video file
+
+VideoFileSource::VideoFileSource(std::string path) : path_(std::move(path)), capture_(std::make_unique<cv::VideoCapture>())
+{
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec))
+        throw Error(path_ + ": no such video file");
+    if (!capture_->open(path_, cv::CAP_ANY) || !capture_->isOpened())
+        throw Error(path_ + ": cannot open the video (unknown container or codec for OpenCV's videoio)");
+    fps_ = capture_->get(cv::CAP_PROP_FPS);
+    width_ = static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_WIDTH));
+    height_ = static_cast<int>(capture_->get(cv::CAP_PROP_FRAME_HEIGHT));
+}
+
+VideoFileSource::~VideoFileSource() = default;
+
+ReadStatus VideoFileSource::read(Frame& frame, int /*timeout_ms*/)
+{
+    if (!capture_->read(bgr_) || bgr_.empty())
+        return ReadStatus::EndOfStream;
+    if (bgr_.type() != CV_8UC3)
+        throw Error(path_ + ": frame " + std::to_string(next_) + " is not 8-bit colour");
+    cv::cvtColor(bgr_, frame.data, cv::COLOR_BGR2RGB);
+    frame.format = PixelFormat::Rgb8;
+    frame.width = frame.data.cols;
+    frame.height = frame.data.rows;
+    frame.sequence = next_;
+    frame.timestamp_s = fps_ > 0.0 ? static_cast<double>(next_) / fps_ : capture_->get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+    ++next_;
+    return ReadStatus::Ok;
+}
+
+std::string VideoFileSource::describe() const
+{
+    return path_ + " (video " + std::to_string(width_) + "x" + std::to_string(height_) + " at " +
+           std::to_string(fps_) + " fps, " + capture_->getBackendName() + ")";
+}
+
+// ---------------------------------------------------------------- image sequence
+
+ImageSequenceSource::ImageSequenceSource(std::string location, double rate_hz)
+    : location_(std::move(location)), files_(listSequence(location_)), rate_hz_(rate_hz)
+{
+    if (!(rate_hz_ > 0.0))
+        throw Error(location_ + ": the sequence rate must be positive");
+    if (files_.empty())
+        throw Error(location_ + ": no image files found for the sequence");
+}
+
+ReadStatus ImageSequenceSource::read(Frame& frame, int /*timeout_ms*/)
+{
+    if (next_ >= files_.size())
+        return ReadStatus::EndOfStream;
+    const std::string& file = files_[next_];
+    frame = readImageFrame(file);
+    if (next_ == 0) {
+        width_ = frame.width;
+        height_ = frame.height;
+    } else if (frame.width != width_ || frame.height != height_) {
+        throw Error(file + ": is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                    " but the sequence started at " + std::to_string(width_) + "x" + std::to_string(height_));
+    }
+    frame.sequence = static_cast<long long>(next_);
+    frame.timestamp_s = static_cast<double>(next_) / rate_hz_;
+    ++next_;
+    return ReadStatus::Ok;
+}
+
+std::string ImageSequenceSource::describe() const
+{
+    return location_ + " (image sequence, " + std::to_string(files_.size()) + " frames at " + std::to_string(rate_hz_) + " Hz)";
+}
+
+// ---------------------------------------------------------------- still image
+
+StillImageSource::StillImageSource(std::string path, double rate_hz, int repeat)
+    : path_(std::move(path)), image_(readImageFrame(path_)), rate_hz_(rate_hz), repeat_(repeat)
+{
+    if (!(rate_hz_ > 0.0))
+        throw Error(path_ + ": the still-image rate must be positive");
+}
+
+ReadStatus StillImageSource::read(Frame& frame, int /*timeout_ms*/)
+{
+    if (repeat_ >= 0 && next_ >= repeat_)
+        return ReadStatus::EndOfStream;
+    // Shares the pixels: consumers only read a frame.
+    frame = image_;
+    frame.sequence = next_;
+    frame.timestamp_s = static_cast<double>(next_) / rate_hz_;
+    ++next_;
+    return ReadStatus::Ok;
+}
+
+std::string StillImageSource::describe() const
+{
+    return path_ + " (still image " + std::to_string(image_.width) + "x" + std::to_string(image_.height) + ", " +
+           toString(image_.format) + ")";
+}
+
+} // namespace lumis
