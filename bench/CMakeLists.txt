@@ -14,3 +14,7 @@ target_link_libraries(bench_environment PRIVATE lumis::core lumis_test_support b
 
 add_executable(bench_stitch bench_stitch.cpp)
 target_link_libraries(bench_stitch PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core lumis_warnings)
+
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core
+                      opencv_imgcodecs opencv_imgproc lumis_warnings)

@@ -19,8 +19,12 @@ add_test(NAME cli.lights_json COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lum
 add_executable(live_fixture tools/live_fixture.cpp)
 target_link_libraries(live_fixture PRIVATE lumis::core lumis_test_support nlohmann_json::nlohmann_json
                       opencv_aruco opencv_videoio opencv_imgproc lumis_warnings)
+if(LUMIS_BUILD_SCENE)
+  set(LUMIS_LIVE_SCENE ${PROJECT_SOURCE_DIR}/samples/ar_room/scene.json)
+endif()
 add_test(NAME cli.live COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:live_fixture>
-         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_live -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live_cli.cmake)
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_live -DSCENE=${LUMIS_LIVE_SCENE}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live_cli.cmake)
 set_tests_properties(cli.live PROPERTIES TIMEOUT 600)
 
 # Documentation snippets are compiled and run.
@@ -28,6 +32,12 @@ add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp
 target_link_libraries(lights_usage PRIVATE lumis::core lumis_warnings)
 add_test(NAME docs.lights_usage COMMAND lights_usage ${LUMIS_DATA_DIR}/panoramas/two_lamps_warm_cool.exr)
 set_tests_properties(docs.lights_usage PROPERTIES PASS_REGULAR_EXPRESSION "towards \\(-0\\.58")
+add_executable(live_usage ${PROJECT_SOURCE_DIR}/docs/snippets/live_usage.cpp)
+target_link_libraries(live_usage PRIVATE lumis::core lumis_warnings)
+# A still image as a 6-frame stream: the two lamps appear on the 3rd detection (confirm_frames)
+# and the unchanged frames after the first are kept, not recomputed.
+add_test(NAME docs.live_usage COMMAND live_usage ${LUMIS_DATA_DIR}/panoramas/two_lamps_warm_cool.exr 6)
+set_tests_properties(docs.live_usage PROPERTIES PASS_REGULAR_EXPRESSION "lights: 1 runs, 5 kept")
 add_test(NAME cli.environment COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DDATA=${LUMIS_DATA_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_environment -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_environment_cli.cmake)
 

@@ -47,6 +47,20 @@ if(table MATCHES "cube_map +0 " OR table MATCHES "tracking +0 ")
   message(FATAL_ERROR "with everything used, the cube map and tracking must run:\n${table}")
 endif()
 
+# With a scene (scene layer built): its materials decide, and the composite is written per frame.
+if(SCENE)
+  run_live(scene --pano-video ${OUT}/pano.avi --scene ${SCENE} --frames 3 --render-out ${OUT}/frames --render-size 160x90)
+  foreach(f 00000 00001 00002)
+    if(NOT EXISTS ${OUT}/frames/frame_${f}.png)
+      message(FATAL_ERROR "lumis live --render-out did not write frame_${f}.png")
+    endif()
+  endforeach()
+  file(READ ${OUT}/scene.stats.txt table)
+  if(NOT table MATCHES "lights +3 " OR NOT table MATCHES "cube_map +0 +0 +0 ")
+    message(FATAL_ERROR "the sample scene (diffuse) needs the lights on every frame and no cube map:\n${table}")
+  endif()
+endif()
+
 # Errors a user can act on.
 foreach(args "--pano-video;${OUT}/missing.avi" "--pano-device;/dev/video_lumis_missing" "--pano-video;${OUT}/pano.avi;--every;cube_map=0"
              "--pano-video;${OUT}/pano.avi;--uses;pose" "--pano-video;${OUT}/pano.avi;--bogus")

@@ -1,313 +1,34 @@
-// The V4L2 camera source against a fake device (format negotiation, YUYV and MJPEG streaming,
-// busy, not-a-camera and no-streaming devices, unplug and re-plug with backoff, clean shutdown)
-// and against real files that are not cameras, which every machine has.
+// The V4L2 camera source against a fake device (support/fake_v4l2_device.hpp: format
+// negotiation, YUYV and MJPEG streaming, busy, not-a-camera and no-streaming devices, unplug and
+// re-plug with backoff, clean shutdown) and against real files that are not cameras, which every
+// machine has.
 #include "core/capture/frame_decode.hpp"
 #include "core/capture/v4l2_source.hpp"
 #include "core/error.hpp"
+#include "support/fake_v4l2_device.hpp"
 
 #include <gtest/gtest.h>
 #include <linux/videodev2.h>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <poll.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <cstring>
-#include <deque>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <set>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace {
 
 using lumis::ReadStatus;
+using lumis::test::FakeCamera;
 using Clock = lumis::V4l2Io::Clock;
 using std::chrono::milliseconds;
-
-// A camera in simulated time: frames every 33 ms, the driver's rules for sizes and rates, and
-// scripted failures. Everything it was asked is recorded for the assertions.
-class FakeCamera final : public lumis::V4l2Io {
-public:
-    struct Config {
-        bool is_v4l2 = true; // false: QUERYCAP fails with ENOTTY
-        std::uint32_t caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING;
-        std::vector<std::uint32_t> formats{V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_MJPEG};
-        int open_errno = 0, set_format_errno = 0;
-        std::uint32_t max_width = 1280, max_height = 720, max_rate = 30;
-        std::uint32_t row_padding = 0;     // bytes after each YUYV row
-        bool deliver = true;               // false: no frame ever arrives
-        int unplug_after = -1;             // frames delivered before the camera vanishes
-        bool unplug_by_poll_error = false; // POLLERR instead of ENODEV from DQBUF
-        int failed_reopens = 0;            // opens answered ENOENT before it is back
-        long long damaged_sequence = -1;   // this frame comes with V4L2_BUF_FLAG_ERROR
-    };
-
-    explicit FakeCamera(Config config) : config_(std::move(config)) {}
-
-    // ---- V4l2Io --------------------------------------------------------------------------
-    int open(const std::string&, int) override
-    {
-        open_attempts.push_back(now_);
-        if (config_.open_errno != 0)
-            return fail(config_.open_errno);
-        if (!plugged_) {
-            if (reopen_failures_ < config_.failed_reopens) {
-                ++reopen_failures_;
-                return fail(ENOENT);
-            }
-            plugged_ = true;
-            frames_this_session_ = 0;
-        }
-        open_fds.insert(next_fd_);
-        return next_fd_++;
-    }
-    int close(int fd) override
-    {
-        if (open_fds.erase(fd) == 0)
-            return fail(EBADF);
-        streaming = false;
-        buffers_.clear();
-        done_.clear();
-        return 0;
-    }
-    int ioctl(int fd, unsigned long request, void* arg) override;
-    void* mmap(std::size_t length, int, std::int64_t offset) override
-    {
-        const std::size_t index = static_cast<std::size_t>(offset) / kOffsetStep;
-        if (index >= buffers_.size() || length != buffers_[index].memory.size()) {
-            errno = EINVAL;
-            return MAP_FAILED;
-        }
-        ++mapped;
-        return buffers_[index].memory.data();
-    }
-    int munmap(void*, std::size_t) override
-    {
-        --mapped;
-        return 0;
-    }
-    int poll(int fd, int timeout_ms) override
-    {
-        if (!open_fds.count(fd))
-            return POLLNVAL;
-        if (!plugged_)
-            return config_.unplug_by_poll_error ? POLLERR : POLLIN;
-        const Clock::time_point limit = now_ + milliseconds(timeout_ms);
-        if (!streaming || !config_.deliver || next_frame_ > limit || !hasQueuedBuffer()) {
-            now_ = limit;
-            return 0;
-        }
-        now_ = std::max(now_, next_frame_);
-        next_frame_ += kFramePeriod;
-        captureFrame();
-        return POLLIN;
-    }
-    Clock::time_point now() override { return now_; }
-    void sleepUntil(Clock::time_point when) override { now_ = std::max(now_, when); }
-
-    // ---- what the test looks at ----------------------------------------------------------
-    static constexpr milliseconds kFramePeriod{33};
-    std::set<int> open_fds;
-    int mapped = 0, streamoff_calls = 0;
-    bool streaming = false;
-    std::uint32_t requested_buffers = 0, requested_width = 0, requested_height = 0;
-    double requested_rate = 0.0;
-    std::vector<Clock::time_point> open_attempts;
-    std::vector<std::vector<std::uint8_t>> delivered; // the payloads, in order
-    std::vector<double> delivered_timestamps;
-
-    void unplugNow() { plugged_ = false; }
-    static std::uint8_t yuyvByte(std::uint32_t sequence, std::uint32_t row, std::uint32_t i)
-    {
-        return static_cast<std::uint8_t>(sequence * 13 + row * 7 + i);
-    }
-    static cv::Mat picture(int width, int height, std::uint32_t sequence)
-    {
-        cv::Mat bgr(height, width, CV_8UC3, cv::Scalar(30, 60, 90));
-        cv::circle(bgr, {static_cast<int>(sequence * 7) % width, height / 2}, height / 4, cv::Scalar(250, 200, 20), -1);
-        return bgr;
-    }
-
-private:
-    static constexpr std::size_t kOffsetStep = 1 << 20;
-    struct Buffer {
-        std::vector<std::uint8_t> memory;
-        bool queued = false;
-        v4l2_buffer info{};
-    };
-
-    static int fail(int error)
-    {
-        errno = error;
-        return -1;
-    }
-    bool hasQueuedBuffer() const
-    {
-        return std::any_of(buffers_.begin(), buffers_.end(), [](const Buffer& b) { return b.queued; });
-    }
-    void captureFrame();
-
-    Config config_;
-    Clock::time_point now_ = Clock::time_point{} + std::chrono::seconds(1000);
-    Clock::time_point next_frame_{};
-    bool plugged_ = true;
-    int reopen_failures_ = 0, next_fd_ = 3, frames_this_session_ = 0;
-    v4l2_pix_format format_{};
-    std::uint32_t rate_ = 30, sequence_ = 0;
-    std::vector<Buffer> buffers_;
-    std::deque<std::uint32_t> done_;
-};
-
-void FakeCamera::captureFrame()
-{
-    if (frames_this_session_ == config_.unplug_after) {
-        plugged_ = false; // the next DQBUF finds it gone
-        config_.unplug_after = -1;
-        return;
-    }
-    ++frames_this_session_;
-    auto it = std::find_if(buffers_.begin(), buffers_.end(), [](const Buffer& b) { return b.queued; });
-    Buffer& b = *it;
-    std::vector<std::uint8_t> payload;
-    if (format_.pixelformat == V4L2_PIX_FMT_YUYV) {
-        std::fill(b.memory.begin(), b.memory.end(), std::uint8_t{0xEE}); // the padding must not leak out
-        for (std::uint32_t y = 0; y < format_.height; ++y)
-            for (std::uint32_t i = 0; i < format_.width * 2; ++i) {
-                b.memory[y * format_.bytesperline + i] = yuyvByte(sequence_, y, i);
-                payload.push_back(yuyvByte(sequence_, y, i));
-            }
-        b.info.bytesused = format_.sizeimage;
-    } else {
-        std::vector<std::uint8_t> jpeg;
-        cv::imencode(".jpg", picture(static_cast<int>(format_.width), static_cast<int>(format_.height), sequence_),
-                     jpeg, {cv::IMWRITE_JPEG_QUALITY, sequence_ % 2 ? 60 : 95}); // sizes vary
-        std::copy(jpeg.begin(), jpeg.end(), b.memory.begin());
-        payload = jpeg;
-        b.info.bytesused = static_cast<std::uint32_t>(jpeg.size());
-    }
-    const auto since_epoch = std::chrono::duration_cast<std::chrono::microseconds>(now_.time_since_epoch()).count();
-    b.info.timestamp.tv_sec = since_epoch / 1000000;
-    b.info.timestamp.tv_usec = since_epoch % 1000000;
-    b.info.sequence = sequence_;
-    b.info.flags = sequence_ == config_.damaged_sequence ? V4L2_BUF_FLAG_ERROR : 0u;
-    ++sequence_;
-    b.queued = false;
-    done_.push_back(b.info.index);
-    delivered.push_back(payload);
-    delivered_timestamps.push_back(static_cast<double>(since_epoch) * 1e-6);
-}
-
-int FakeCamera::ioctl(int fd, unsigned long request, void* arg)
-{
-    if (!open_fds.count(fd))
-        return fail(EBADF);
-    if (!plugged_)
-        return fail(ENODEV);
-    switch (request) {
-    case VIDIOC_QUERYCAP: {
-        if (!config_.is_v4l2)
-            return fail(ENOTTY);
-        auto* cap = static_cast<v4l2_capability*>(arg);
-        *cap = {};
-        std::strcpy(reinterpret_cast<char*>(cap->card), "Fake Camera");
-        cap->capabilities = config_.caps | V4L2_CAP_DEVICE_CAPS;
-        cap->device_caps = config_.caps;
-        return 0;
-    }
-    case VIDIOC_ENUM_FMT: {
-        auto* desc = static_cast<v4l2_fmtdesc*>(arg);
-        if (desc->index >= config_.formats.size())
-            return fail(EINVAL);
-        desc->pixelformat = config_.formats[desc->index];
-        return 0;
-    }
-    case VIDIOC_G_FMT:
-    case VIDIOC_S_FMT: {
-        auto* f = static_cast<v4l2_format*>(arg);
-        if (request == VIDIOC_S_FMT) {
-            if (config_.set_format_errno != 0)
-                return fail(config_.set_format_errno);
-            requested_width = f->fmt.pix.width;
-            requested_height = f->fmt.pix.height;
-            const auto& offered = config_.formats;
-            format_.pixelformat = std::find(offered.begin(), offered.end(), f->fmt.pix.pixelformat) != offered.end()
-                                      ? f->fmt.pix.pixelformat
-                                      : offered.front();
-            format_.width = std::min(f->fmt.pix.width, config_.max_width);
-            format_.height = std::min(f->fmt.pix.height, config_.max_height);
-        } else if (format_.width == 0) {
-            format_ = {};
-            format_.width = 640;
-            format_.height = 480;
-            format_.pixelformat = config_.formats.front();
-        }
-        const bool yuyv = format_.pixelformat == V4L2_PIX_FMT_YUYV;
-        format_.bytesperline = yuyv ? format_.width * 2 + config_.row_padding : 0;
-        format_.sizeimage = yuyv ? format_.bytesperline * format_.height : format_.width * format_.height * 2 + 4096;
-        f->fmt.pix = format_;
-        return 0;
-    }
-    case VIDIOC_G_PARM:
-    case VIDIOC_S_PARM: {
-        auto* p = static_cast<v4l2_streamparm*>(arg);
-        if (request == VIDIOC_S_PARM) {
-            const v4l2_fract t = p->parm.capture.timeperframe;
-            requested_rate = static_cast<double>(t.denominator) / t.numerator;
-            rate_ = std::min(config_.max_rate, static_cast<std::uint32_t>(requested_rate + 0.5));
-        }
-        p->parm.capture.capability = V4L2_CAP_TIMEPERFRAME;
-        p->parm.capture.timeperframe = {1, rate_};
-        return 0;
-    }
-    case VIDIOC_REQBUFS: {
-        auto* r = static_cast<v4l2_requestbuffers*>(arg);
-        requested_buffers = r->count;
-        buffers_.assign(r->count, {});
-        for (std::uint32_t i = 0; i < r->count; ++i) {
-            buffers_[i].memory.assign(format_.sizeimage, 0);
-            buffers_[i].info.index = i;
-            buffers_[i].info.length = format_.sizeimage;
-            buffers_[i].info.m.offset = static_cast<std::uint32_t>(i * kOffsetStep);
-        }
-        return 0;
-    }
-    case VIDIOC_QUERYBUF:
-    case VIDIOC_QBUF:
-    case VIDIOC_DQBUF: {
-        auto* b = static_cast<v4l2_buffer*>(arg);
-        if (request == VIDIOC_DQBUF) {
-            if (done_.empty())
-                return fail(EAGAIN);
-            *b = buffers_[done_.front()].info;
-            done_.pop_front();
-            return 0;
-        }
-        if (b->index >= buffers_.size())
-            return fail(EINVAL);
-        if (request == VIDIOC_QBUF)
-            buffers_[b->index].queued = true;
-        *b = buffers_[b->index].info;
-        return 0;
-    }
-    case VIDIOC_STREAMON:
-        streaming = true;
-        sequence_ = 0;
-        next_frame_ = now_ + kFramePeriod;
-        return 0;
-    case VIDIOC_STREAMOFF:
-        ++streamoff_calls;
-        streaming = false;
-        return 0;
-    default: return fail(ENOTTY);
-    }
-}
 
 lumis::SourceOptions options(int width, int height, double rate, bool prefer_mjpeg = true)
 {

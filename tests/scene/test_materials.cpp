@@ -11,8 +11,9 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <vector>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -80,6 +81,28 @@ TEST(MaterialLibrary, BadDefinitionsNameTheFileAndThePath)
           "expected an array of 3 numbers");
     check(R"({"name": "m", "vertex": "missing.vert", "fragment": "s.frag", "parameters": []})", "does not exist");
     check(head + R"("parameters": [)", "not valid JSON");
+    check(head + R"("inputs": ["lights", "sunshine"], "parameters": []})", "$.inputs[1]: unknown input");
+    check(head + R"("defines": ["A"], "define_inputs": {"B": ["lights"]}, "parameters": []})",
+          "$.define_inputs.B: not one of the material's defines");
+}
+
+// What a variant reads decides what the frame pipeline computes (docs/live.md).
+TEST(MaterialLibrary, InputsFollowTheVariantAndLocalIblRedirectsTheEnvironment)
+{
+    const auto library = lumis::loadMaterialLibrary(kMaterials);
+    using Set = std::set<std::string>;
+    EXPECT_EQ(lumis::materialInputs(library.at("lambert"), {}), (Set{"lights", "ambient_sh"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("lambert"), {"IBL_LOCAL"}), (Set{"lights", "ambient_sh"})); // nothing to redirect
+    EXPECT_EQ(lumis::materialInputs(library.at("blinn_phong"), {"IBL_REFLECTION"}), (Set{"lights", "ambient_sh", "glossy_environment"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("blinn_phong"), {"IBL_REFLECTION", "IBL_LOCAL"}),
+              (Set{"lights", "ambient_sh", "local_sample"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("fresnel"), {}), (Set{"lights", "ambient_sh", "glossy_environment"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("refraction"), {}), (Set{"environment"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("refraction"), {"SHADOWS"}), (Set{"environment", "lights"}));
+    EXPECT_EQ(lumis::materialInputs(library.at("shadow_catcher"), {"SHADOWS"}), (Set{"lights"}));
+    for (const auto& [name, material] : library)
+        for (const std::string& input : material.inputs)
+            EXPECT_TRUE(lumis::kMaterialInputs.count(input)) << name << ": " << input;
 }
 
 TEST(MaterialLibrary, SceneValuesAreCheckedAgainstTheSchema)

@@ -171,6 +171,10 @@ bool FramePipeline::preparePanorama(const Frame& frame, Due& due)
         due.lights = false;
         timer(Stage::Lights).recordSkipUnchanged();
         timer(Stage::AmbientSh).recordSkipUnchanged();
+        // The same room: its last detections stand for this frame, so the light filter's
+        // hysteresis keeps counting (a static room's lights are confirmed on time).
+        if (options_.filter_lights && has_detection_)
+            filterLights(last_detection_);
     }
     if (due.sh_full && unchanged(sh_reference_, sh_unchanged_)) {
         due.sh_full = false;
@@ -214,18 +218,17 @@ void FramePipeline::runPanoramaStages(Due& due)
 {
     if (due.lights) {
         auto start = Clock::now();
-        LightEstimate estimate = detector_.detect(panorama_, options_.detection);
-        out_.light_ids.clear();
+        last_detection_ = detector_.detect(panorama_, options_.detection);
+        has_detection_ = true;
         if (options_.filter_lights) {
-            light_tracker_.update(estimate, frames_);
-            estimate.lights = light_tracker_.reportedLights().lights;
-            out_.light_ids = light_tracker_.reportedLights().ids;
+            filterLights(last_detection_);
         } else {
-            for (std::size_t k = 0; k < estimate.lights.size(); ++k)
+            out_.lights = last_detection_;
+            out_.light_ids.clear();
+            for (std::size_t k = 0; k < out_.lights.lights.size(); ++k)
                 out_.light_ids.push_back(static_cast<int>(k));
+            out_.lights_updated = true;
         }
-        out_.lights = std::move(estimate);
-        out_.lights_updated = true;
         lights_reference_ = change_meter_.cells();
         recordRun(Stage::Lights, msSince(start));
 
@@ -250,6 +253,15 @@ void FramePipeline::runPanoramaStages(Due& due)
         cube_changed_since_prefilter_ = cube_changed_since_prefilter_ || out_.cube_faces_rebuilt > 0;
         recordRun(Stage::CubeMap, msSince(start));
     }
+}
+
+void FramePipeline::filterLights(const LightEstimate& detections)
+{
+    light_tracker_.update(detections, frames_);
+    out_.lights = detections;
+    out_.lights.lights = light_tracker_.reportedLights().lights;
+    out_.light_ids = light_tracker_.reportedLights().ids;
+    out_.lights_updated = true;
 }
 
 // The prefilter follows the cube: it runs when the cube changed since its last run, whether or

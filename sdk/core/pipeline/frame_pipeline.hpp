@@ -55,7 +55,9 @@ struct FrameOutputs {
     long long frame_index = -1;
     double timestamp_s = 0.0;
     const Panorama* panorama = nullptr;  // the linear 360° map, when it was decoded this frame
-    LightEstimate lights;                // filtered when the filter is on (strongest first)
+    LightEstimate lights;                // filtered when the filter is on (strongest first); on a
+                                         // frame kept as unchanged the filter runs on the last
+                                         // detections, so lights_updated can be true then
     std::vector<int> light_ids;          // stable id of each entry of lights.lights
     bool lights_updated = false;
     SphericalHarmonics sh;               // ambient SH (lights removed) or the full map's SH
@@ -95,6 +97,7 @@ private:
     bool preparePanorama(const Frame& frame, Due& due);
     void runPanoramaStages(Due& due);
     void runPrefilter(const Due& due);
+    void filterLights(const LightEstimate& detections);
     void runArStages(const Frame& frame, const PipelineDemand& demand, Due& due);
     StageTimer& timer(Stage stage) { return timers_[static_cast<std::size_t>(stage)]; }
     bool intervalDue(Stage stage) const;
@@ -117,6 +120,8 @@ private:
     std::unique_ptr<DualFisheyeStitcher> stitcher_;
     LightDetector detector_;
     LightTracker light_tracker_;
+    LightEstimate last_detection_; // raw, as detected on the last run
+    bool has_detection_ = false;
     CubeMapUpdater cube_updater_;
     CubeMap cube_;
     SpecularPrefilter prefilter_;

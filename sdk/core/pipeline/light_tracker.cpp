@@ -1,5 +1,6 @@
-// LightTracker: prediction, gated greedy matching in two tiers, the bounded-lag filter and the
-// confirm/coast/drop bookkeeping (what and why: light_tracker.hpp).
+// LightTracker: prediction, gated greedy matching in two tiers, the bounded predictive (g-h)
+// direction filter with its manoeuvre restart, the photometry filter and the confirm/coast/drop
+// bookkeeping (what and why: light_tracker.hpp).
 #include "core/pipeline/light_tracker.hpp"
 
 #include "core/error.hpp"
@@ -30,6 +31,74 @@ glm::dvec3 rotateTowards(const glm::dvec3& a, const glm::dvec3& b, double angle)
     if (!(tl > 0.0))
         return b; // antipodal to rounding: no preferred great circle
     return glm::normalize(std::cos(angle) * a + (std::sin(angle) / tl) * t);
+}
+
+// The point reached from unit `p` along the great circle of tangent `w`, |w| radians away; in
+// `w_there` (when given) `w` carried along with it, tangent there.
+glm::dvec3 expMap(const glm::dvec3& p, const glm::dvec3& w, glm::dvec3* w_there = nullptr)
+{
+    const double a = glm::length(w);
+    if (!(a > 0.0)) {
+        if (w_there)
+            *w_there = w;
+        return p;
+    }
+    const double c = std::cos(a), s = std::sin(a);
+    if (w_there)
+        *w_there = c * w - (s * a) * p;
+    return glm::normalize(c * p + (s / a) * w);
+}
+
+// The tangent at unit `p` pointing to unit `q`, of length their angle (also in `angle`); zero when
+// they coincide or are antipodal to rounding (angle π).
+glm::dvec3 logMap(const glm::dvec3& p, const glm::dvec3& q, double& angle)
+{
+    const glm::dvec3 t = q - glm::dot(p, q) * p;
+    const double tl = glm::length(t);
+    angle = std::atan2(tl, glm::dot(p, q));
+    if (!(tl > 0.0))
+        return glm::dvec3(0.0);
+    return (angle / tl) * t;
+}
+
+// Tangent `v` at unit `from` carried to unit `to` along their great circle (parallel transport:
+// the part along the circle turns with it, the part across is unchanged), tangent at `to`.
+glm::dvec3 transport(const glm::dvec3& v, const glm::dvec3& from, const glm::dvec3& to)
+{
+    glm::dvec3 out = v;
+    const glm::dvec3 t = to - glm::dot(from, to) * from;
+    const double tl = glm::length(t);
+    if (tl > 0.0) {
+        const glm::dvec3 u = t / tl; // unit tangent at `from` towards `to`
+        const double a = std::atan2(tl, glm::dot(from, to));
+        out += glm::dot(v, u) * ((std::cos(a) - 1.0) * u - std::sin(a) * from);
+    }
+    return out - glm::dot(out, to) * to; // exactly tangent despite rounding
+}
+
+// Suspected manoeuvre: a residual beyond the bound, or beyond kSuspectRatio × the track's RMS
+// residual and kSuspectFloorDeg (so noise-free input is not judged by its rounding error). For
+// Gaussian noise a residual exceeds 3× its RMS once in e^9 ≈ 8000 updates, and the restart needs
+// two such in a row on the same side.
+constexpr double kSuspectRatio = 3.0;
+constexpr double kSuspectFloorDeg = 0.01;
+constexpr double kResidualWeight = 0.02; // EWMA weight of the residual power (~50 updates)
+constexpr double kPowerCapRatio = 2.0;   // residuals count in the power up to this × the RMS
+constexpr int kResidualMinCount = 6;     // residuals needed before the noise test is used
+constexpr int kMaxMemory = 1 << 20;      // caps the counters (the start-up gains reach α, β by ~17)
+
+// Gains of the least-squares straight line through n + 1 equally spaced samples (the expanding
+// memory polynomial filter of degree 1), n >= 1: g = 2(2n + 1) / ((n + 1)(n + 2)),
+// h = 6 / ((n + 1)(n + 2)); 1 and 1 at n = 1 (the line through two detections).
+double lineGainG(int n)
+{
+    const double m = static_cast<double>(n);
+    return 2.0 * (2.0 * m + 1.0) / ((m + 1.0) * (m + 2.0));
+}
+double lineGainH(int n)
+{
+    const double m = static_cast<double>(n);
+    return 6.0 / ((m + 1.0) * (m + 2.0));
 }
 
 bool finite(double v) { return std::isfinite(v); }
@@ -82,7 +151,8 @@ void validate(const LightTrackerOptions& o)
         invalidOption("drop_frames", "must be >= 1", o.drop_frames);
     fraction("direction_smoothing", o.direction_smoothing, false);
     fraction("photometry_smoothing", o.photometry_smoothing, false);
-    fraction("velocity_smoothing", o.velocity_smoothing, true);
+    if (o.velocity_smoothing)
+        fraction("velocity_smoothing", *o.velocity_smoothing, true);
     if (!(o.max_lag_deg > 0.0 && o.max_lag_deg <= 180.0))
         invalidOption("max_lag_deg", "must be in (0, 180]", o.max_lag_deg);
     if (!finite(o.max_photometry_lag) || o.max_photometry_lag < 0.0)
@@ -91,12 +161,22 @@ void validate(const LightTrackerOptions& o)
         invalidOption("max_tracks", "must be >= 1", o.max_tracks);
 }
 
-LightTracker::LightTracker(LightTrackerOptions options) : options_(options) { validate(options_); }
+LightTracker::LightTracker(LightTrackerOptions options) : options_(options)
+{
+    validate(options_);
+    // β: critically damped g-h, g = 1 − θ², h = (1 − θ)², both poles of the error dynamics at θ:
+    // the largest h (the shortest motion memory) whose response to a change of speed does not
+    // ring. Its noise factor √((1 − θ)(1 + 4θ + 5θ²)) / (1 + θ)^1.5 is 2.43× for α = 0.25 (and
+    // stays ≥ 2× up to α = 0.35); Benedict–Bordner's α² / (2 − α), twice as large, would give
+    // 2.25× and overshoot. A smaller h cuts more noise but follows a change of speed later.
+    const double theta = std::sqrt(1.0 - options_.direction_smoothing);
+    motion_gain_ = options_.velocity_smoothing.value_or((1.0 - theta) * (1.0 - theta));
+}
 
 void LightTracker::reset()
 {
     tracks_.clear();
-    saturated_weight_.clear();
+    filter_.clear();
     reported_.lights.clear();
     reported_.ids.clear();
     stats_ = {};
@@ -128,8 +208,11 @@ const std::vector<TrackedLight>& LightTracker::update(const LightEstimate& detec
     }
     stats_.total_invalid = total_invalid + stats_.invalid_detections;
 
-    // Where each track should be now: its last measurement moved by its motion since then, by at
-    // most half the gate, so a light that stopped while hidden is still found where it was.
+    // Where each track should be now: its filtered direction moved by its motion since then, by at
+    // most half the gate, so a light that stopped while hidden is still found where it was. From
+    // its last measurement instead after a suspected manoeuvre, when the filter trails the light
+    // (one that just started): the filtered direction is steadier for a noisy light, and two noisy
+    // lights 2° apart keep their ids.
     const double max_step = 0.5 * equirect::radians(options_.match_angle_deg);
     predicted_.resize(tracks_.size());
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -138,7 +221,8 @@ const std::vector<TrackedLight>& LightTracker::update(const LightEstimate& detec
         const double length = glm::length(step);
         if (length > max_step)
             step *= max_step / length;
-        predicted_[i] = glm::normalize(t.measured_direction + step);
+        const glm::dvec3& from = filter_[i].suspect ? t.measured_direction : t.light.direction;
+        predicted_[i] = expMap(from, transport(step, t.light.direction, from));
     }
 
     // Reported lights first, so a nearby tentative track (a reflection, a spurious blob) cannot
@@ -180,13 +264,13 @@ const std::vector<TrackedLight>& LightTracker::update(const LightEstimate& detec
         if (keep) {
             if (kept != i) {
                 tracks_[kept] = tracks_[i];
-                saturated_weight_[kept] = saturated_weight_[i];
+                filter_[kept] = filter_[i];
             }
             ++kept;
         }
     }
     tracks_.resize(kept);
-    saturated_weight_.resize(kept);
+    filter_.resize(kept);
 
     // Unmatched detections start tracks, strongest first while there is room.
     order_.clear();
@@ -257,18 +341,7 @@ void LightTracker::correct(std::size_t slot, const Light& m, const glm::dvec3& d
     TrackedLight& t = tracks_[slot];
     Light& f = t.light;
 
-    // Direction: move α of the way along the great circle, and at least far enough to end within
-    // max_lag of the measurement.
-    const glm::dvec3 before = f.direction;
-    const double theta = angleRad(f.direction, direction);
-    const double step = std::max(options_.direction_smoothing * theta, theta - equirect::radians(options_.max_lag_deg));
-    f.direction = step >= theta ? direction : rotateTowards(f.direction, direction, step);
-    setAnglesFromDirection(f);
-
-    // Motion of the filtered direction per frame (smooth even for a noisy light), kept tangent.
-    const double frames = static_cast<double>(std::max(1LL, frame_index - t.last_seen_frame));
-    t.motion_per_frame += options_.velocity_smoothing * ((f.direction - before) / frames - t.motion_per_frame);
-    t.motion_per_frame -= glm::dot(t.motion_per_frame, f.direction) * f.direction;
+    correctDirection(slot, direction, frame_index);
     t.measured_direction = direction;
 
     // Photometry: one weight for every value, raised when needed to keep the irradiance within
@@ -292,7 +365,7 @@ void LightTracker::correct(std::size_t slot, const Light& m, const glm::dvec3& d
         f.color /= peak; // largest component 1, like a detection
     // Saturated while clipped measurements carry at least half the weight of the values: a
     // smoothed vote, so the flag does not flicker with a light hovering at the clip level.
-    double& clipped = saturated_weight_[slot];
+    double& clipped = filter_[slot].saturated_weight;
     clipped = blend(clipped, m.saturated ? 1.0 : 0.0);
     f.saturated = clipped >= 0.5;
 
@@ -305,6 +378,84 @@ void LightTracker::correct(std::size_t slot, const Light& m, const glm::dvec3& d
         t.state = LightTrackState::Confirmed;
         ++stats_.confirmed;
     }
+}
+
+// The direction filter of a matched track: predict, test the residual, correct (or hold, or
+// restart), keep the bound.
+void LightTracker::correctDirection(std::size_t slot, const glm::dvec3& z, long long frame_index)
+{
+    TrackedLight& t = tracks_[slot];
+    FilterState& s = filter_[slot];
+    const double frames = static_cast<double>(std::max(1LL, frame_index - t.last_seen_frame));
+    const double max_lag = equirect::radians(options_.max_lag_deg);
+    const glm::dvec3 p = t.light.direction;
+    const glm::dvec3 v = t.motion_per_frame;
+
+    const int memory = s.memory = std::min(s.memory + 1, kMaxMemory);
+    const double g = std::max(options_.direction_smoothing, lineGainG(memory));
+    const double h = std::max(motion_gain_, lineGainH(memory));
+
+    // Prediction: along the great circle of the motion, for the whole gap since the last detection.
+    glm::dvec3 v_predicted;
+    const glm::dvec3 predicted = expMap(p, v * frames, &v_predicted);
+    double phi = 0.0;
+    const glm::dvec3 residual = logMap(predicted, z, phi);
+
+    const double rms = std::sqrt(s.residual_ms);
+    const bool beyond_bound = phi - max_lag > g * phi;
+    const bool beyond_noise = memory >= 3 && s.residual_count >= kResidualMinCount &&
+                              phi > kSuspectRatio * std::max(rms, equirect::radians(kSuspectFloorDeg));
+    const bool suspect = memory >= 2 && (beyond_bound || beyond_noise);
+
+    glm::dvec3 direction, motion;
+    const double from_last = suspect ? angleRad(p, z) : 0.0;
+    if (suspect && s.suspect && glm::dot(s.suspect_residual, residual) > 0.0) {
+        // Restart: the line through the last two detections, then the start-up gains again.
+        double angle = 0.0;
+        glm::dvec3 travel; // from the last detection to this one, carried to this one
+        expMap(t.measured_direction, logMap(t.measured_direction, z, angle), &travel);
+        direction = z;
+        motion = travel / frames;
+        motion -= glm::dot(motion, z) * z;
+        s.memory = 1;
+        s.suspect = false;
+        ++stats_.manoeuvres;
+    } else if (suspect && from_last < phi) {
+        // Hold: the detection is nearer where the light was than where its motion takes it (it
+        // stopped, slowed or turned): correct from the last filtered direction, keep the motion.
+        const double step = std::max(g * from_last, from_last - max_lag);
+        direction = step >= from_last ? z : rotateTowards(p, z, step);
+        motion = transport(v, p, direction);
+        s.suspect = true;
+        s.suspect_residual = residual;
+    } else {
+        // The g-h step (also for a suspect residual ahead of the prediction: an outlier of a moving
+        // light is smoothed, and a light that sped up is restarted by the next one).
+        const double step = std::max(g * phi, phi - max_lag);
+        direction = step >= phi ? z : rotateTowards(predicted, z, step);
+        motion = transport(v_predicted / frames + (h / frames) * residual, predicted, direction);
+        s.suspect = suspect;
+        s.suspect_residual = residual;
+    }
+
+    // The residual power, from the first residual the motion could predict (a running mean, then
+    // an EWMA of ~50 updates), each capped at 2× the RMS so that the residuals of a manoeuvre do
+    // not raise the level it is judged by (by at most 6 % per update; a light whose noise grows
+    // 10× is learnt within ~50 updates, restarting now and then meanwhile).
+    if (memory >= 2) {
+        s.residual_count = std::min(s.residual_count + 1, kMaxMemory);
+        double power = phi * phi;
+        if (s.residual_count > kResidualMinCount) {
+            const double cap = kPowerCapRatio * std::max(rms, equirect::radians(kSuspectFloorDeg));
+            power = std::min(power, cap * cap);
+        }
+        const double w = std::max(kResidualWeight, 1.0 / static_cast<double>(s.residual_count));
+        s.residual_ms += w * (power - s.residual_ms);
+    }
+
+    t.light.direction = direction;
+    t.motion_per_frame = motion;
+    setAnglesFromDirection(t.light);
 }
 
 void LightTracker::startTrack(const Light& detection, const glm::dvec3& direction, long long frame_index)
@@ -326,7 +477,9 @@ void LightTracker::startTrack(const Light& detection, const glm::dvec3& directio
         ++stats_.confirmed;
     }
     tracks_.push_back(t);
-    saturated_weight_.push_back(detection.saturated ? 1.0 : 0.0);
+    FilterState state;
+    state.saturated_weight = detection.saturated ? 1.0 : 0.0;
+    filter_.push_back(state);
 }
 
 void LightTracker::buildReport()

@@ -205,6 +205,10 @@ void writeCameraIntrinsics(const std::string& path, const CameraIntrinsics& c)
     if (ext != ".yml" && ext != ".yaml" && ext != ".xml" && ext != ".json")
         fail(path, "unknown calibration file extension '" + ext + "' (use .yml, .yaml, .xml or .json)");
     validateCameraIntrinsics(c, path);
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+        fail(path, "cannot be written: the folder " + parent.string() + " does not exist");
     try {
         cv::FileStorage fs(path, cv::FileStorage::WRITE);
         if (!fs.isOpened())

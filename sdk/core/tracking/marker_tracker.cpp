@@ -36,18 +36,29 @@ struct Candidate {
     double error_px = 0;
 };
 
+// One pixel row (or column) across a marker edge: its samples are values[first, first + n).
+struct EdgeRow {
+    int r, k_end, n;
+    double predicted, dark, bright;
+    std::size_t first;
+};
+
 // Points on one outer edge of the black square (from corner a to corner b; `outward` points to the
 // white paper), one per pixel row (or column) crossing it, away from the corners. Each point comes
 // from the area under that row's profile: for a straight edge in an area-sampled (and blurred)
 // image, the pixels' bright fractions add up to the distance from the edge to the window's end,
 // exactly, whatever the edge's angle and sub-pixel phase (a 50 % crossing or cornerSubPix on an L
-// corner are biased by up to ~0.1–0.2 px). Returns false for an edge without contrast or in view.
+// corner are biased by up to ~0.1–0.5 px). The dark and bright levels are straight-line fits along
+// the edge: per-row levels would be noisy, one level per edge biased by uneven light.
+// Returns false for an edge without contrast or out of view.
 bool edgePoints(const cv::Mat& gray, cv::Point2d a, cv::Point2d b, cv::Point2d outward, double cell_px,
-                std::vector<float>& values, std::vector<cv::Point2d>& points)
+                std::vector<EdgeRow>& rows, std::vector<float>& values, std::vector<cv::Point2d>& points)
 {
     const bool along_x = std::abs(outward.x) >= std::abs(outward.y); // cross the edge along rows
     const auto cross = [&](cv::Point2d p) { return along_x ? p.x : p.y; };
     const auto line = [&](cv::Point2d p) { return along_x ? p.y : p.x; };
+    if (std::abs(line(b) - line(a)) < 4.0)
+        return false;
     const double oc = along_x ? outward.x : outward.y;
     const int dir = oc > 0 ? 1 : -1;
     // Half a cell inwards stays on the black border, half a cell outwards on the paper.
@@ -56,10 +67,8 @@ bool edgePoints(const cv::Mat& gray, cv::Point2d a, cv::Point2d b, cv::Point2d o
     const double l0 = line(a) + 0.15 * (line(b) - line(a)), l1 = line(a) + 0.85 * (line(b) - line(a));
     const int lines = along_x ? gray.rows : gray.cols, crossings = along_x ? gray.cols : gray.rows;
 
-    struct Row { int r, k_end, n; double predicted; std::size_t first; };
-    std::vector<Row> rows;
+    rows.clear();
     values.clear();
-    double dark = 0, bright = 0;
     for (int r = static_cast<int>(std::ceil(std::min(l0, l1))); r <= static_cast<int>(std::floor(std::max(l0, l1))); ++r) {
         const double predicted = cross(a) + (r - line(a)) * slope;
         const int k0 = static_cast<int>(std::lround(predicted - dir * half));
@@ -67,24 +76,49 @@ bool edgePoints(const cv::Mat& gray, cv::Point2d a, cv::Point2d b, cv::Point2d o
         if (r < 0 || r >= lines || std::min(k0, k1) < 0 || std::max(k0, k1) >= crossings)
             continue;
         const int n = std::abs(k1 - k0) + 1;
-        Row row{r, k1, n, predicted, values.size()};
+        const std::size_t first = values.size();
         for (int i = 0, k = k0; i < n; ++i, k += dir)
             values.push_back(along_x ? gray.at<uchar>(r, k) : gray.at<uchar>(k, r));
-        dark += 0.5 * (values[row.first] + values[row.first + 1]);
-        bright += 0.5 * (values[row.first + n - 1] + values[row.first + n - 2]);
-        rows.push_back(row);
+        const auto v = [&](int i) { return static_cast<double>(values[first + static_cast<std::size_t>(i)]); };
+        rows.push_back({r, k1, n, predicted, 0.5 * (v(0) + v(1)), 0.5 * (v(n - 1) + v(n - 2)), first});
     }
     if (rows.size() < 4)
         return false;
-    dark /= static_cast<double>(rows.size()); // one level pair per edge: per-row levels are too noisy
-    bright /= static_cast<double>(rows.size());
-    if (bright - dark < 10.0)
+    // Least-squares lines dark(r), bright(r); a slope is used only where it is significant (over
+    // 3 standard errors): fitting one to a uniform edge would double the level noise at its ends.
+    double r_mean = 0, dark_mean = 0, bright_mean = 0;
+    for (const EdgeRow& row : rows)
+        r_mean += row.r, dark_mean += row.dark, bright_mean += row.bright;
+    const auto count = static_cast<double>(rows.size());
+    r_mean /= count, dark_mean /= count, bright_mean /= count;
+    double srr = 0, srd = 0, srb = 0;
+    for (const EdgeRow& row : rows) {
+        const double dr = row.r - r_mean;
+        srr += dr * dr, srd += dr * (row.dark - dark_mean), srb += dr * (row.bright - bright_mean);
+    }
+    const auto significantSlope = [&](double sxy, auto level, double mean) {
+        const double fitted = sxy / srr;
+        double residual = 0;
+        for (const EdgeRow& row : rows) {
+            const double e = level(row) - mean - fitted * (row.r - r_mean);
+            residual += e * e;
+        }
+        const double standard_error = std::sqrt(residual / (count - 2) / srr);
+        return std::abs(fitted) > 3 * standard_error ? fitted : 0.0;
+    };
+    const double dark_slope = significantSlope(srd, [](const EdgeRow& row) { return row.dark; }, dark_mean);
+    const double bright_slope = significantSlope(srb, [](const EdgeRow& row) { return row.bright; }, bright_mean);
+    if (bright_mean - dark_mean < 10.0)
         return false;
     points.clear();
-    for (const Row& row : rows) {
+    for (const EdgeRow& row : rows) {
+        const double dark = dark_mean + dark_slope * (row.r - r_mean);
+        const double contrast = bright_mean + bright_slope * (row.r - r_mean) - dark;
+        if (contrast < 10.0)
+            continue;
         double fraction = 0;
         for (int i = 0; i < row.n; ++i)
-            fraction += (values[row.first + static_cast<std::size_t>(i)] - dark) / (bright - dark);
+            fraction += (values[row.first + static_cast<std::size_t>(i)] - dark) / contrast;
         const double edge = row.k_end + 0.5 * dir - dir * fraction;
         if (std::abs(edge - row.predicted) <= half)
             points.push_back(along_x ? cv::Point2d(edge, row.r) : cv::Point2d(row.r, edge));
@@ -114,19 +148,21 @@ struct MarkerTracker::Impl {
     std::vector<int> ids;
     std::vector<cv::Point2d> image_points, edge, undistorted;
     std::vector<float> profile;
+    std::vector<EdgeRow> edge_rows;
     std::vector<cv::Mat> rvecs, tvecs;
     std::vector<cv::Point2d> projected;
+    std::vector<cv::Point3d> rays;
 
-    TrackingResult last;     // the last result returned
+    double cells = 6;              // across the marker, border included
+    TrackingResult last;           // the last result returned
     bool have_measurement = false; // last.raw_pose is a measurement that can break a flip tie
 
     Impl(const CameraIntrinsics& in, const MarkerTrackerOptions& opt) : intrinsics(in), options(opt), filter(opt.smoothing) {}
 
+    enum class Refinement { Refined, Unusable, Inconsistent };
     const cv::Mat& toGray(const cv::Mat& frame);
     int selectMarker() const;
     void undistort(std::vector<cv::Point2d>& points);
-    enum class Refinement { Refined, Unusable, Inconsistent };
-    double cells = 6; // across the marker, border included
     Refinement refineCorners(const cv::Mat& image, const std::vector<cv::Point2f>& detected);
     bool measure(const cv::Mat& image, int index, Candidate& out);
     void reportCorners(TrackingResult& r);
@@ -160,7 +196,7 @@ MarkerTracker::Impl::Refinement MarkerTracker::Impl::refineCorners(const cv::Mat
             outward = -outward;
         // The cell size across this edge: the neighbouring edges' lengths over the cell count.
         const double cell = std::min(cv::norm(at(e + 3) - a), cv::norm(at(e + 2) - b)) / cells;
-        if (!edgePoints(image, a, b, outward, cell, profile, edge))
+        if (!edgePoints(image, a, b, outward, cell, edge_rows, profile, edge))
             return Refinement::Unusable;
         undistort(edge);
         cv::Vec4d l; // (vx, vy, x0, y0)
@@ -303,7 +339,7 @@ void MarkerTracker::Impl::reportCorners(TrackingResult& r)
 {
     if (!intrinsics.distortion.empty()) {
         const cv::Matx33d k_inverse = intrinsics.K.inv();
-        std::vector<cv::Point3d> rays;
+        rays.clear();
         for (const cv::Point2d& p : image_points)
             rays.emplace_back(k_inverse * cv::Vec3d(p.x, p.y, 1.0));
         cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix, distortion, projected);

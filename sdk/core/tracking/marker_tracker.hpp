@@ -6,6 +6,12 @@
 // towards its top edge, "right" and "top" as the marker image is drawn (cv::aruco::drawMarker,
 // first corner top-left). Place the marker with its top edge away from you and +Y points away.
 // The camera that results follows lumis' PinholeCamera (OpenCV): x_cam = R x_world + t.
+//
+// Per frame: ArUco detection (cornerSubPix corners), a line fit to each outer edge of the black
+// square for unbiased corners, undistortion, both IPPE_SQUARE poses polished by Levenberg–Marquardt,
+// the flip decision, then the bounded-lag pose filter. Accuracy is that of a ~1/30 px corner: the
+// tilt of a frontal marker is the weak direction (error ∝ d² / (f s²)): keep the printed marker
+// at least ~100 px wide in the image for 1° (a 20 cm print at 2 m with f = 1000 px).
 #include "core/environment/local_sample.hpp" // PinholeCamera
 #include "core/tracking/camera_intrinsics.hpp"
 #include "core/tracking/pose_filter.hpp"
@@ -36,7 +42,9 @@ struct MarkerTrackerOptions {
     // After ArUco's cornerSubPix, fit a line to each outer edge of the black square and intersect
     // them (unbiased, ~0.03 px instead of ~0.1–0.5 px on renders); ArUco's corners where it fails.
     bool refine_corners_on_edges = true;
-    PoseFilterOptions smoothing;  // smoothing.enabled = false gives the raw pose
+    // Smooths the world → camera pose (R, t): t is the marker centre in the camera, so a rotation
+    // lag pivots about the marker and content on it stays registered. enabled = false: raw pose.
+    PoseFilterOptions smoothing;
     int lost_after_frames = 2;    // frames without the marker that still count as Tracking (pose held)
     double max_reprojection_error_px = 2.0; // RMS over the corners; worse is treated as not seen
     // IPPE's two solutions are ambiguous (the flip) when the second's reprojection error is below
@@ -55,6 +63,7 @@ enum class TrackingState {
 struct TrackingResult {
     TrackingState state = TrackingState::NeverSeen;
     PinholeCamera camera;             // intrinsics (undistorted pinhole) + the smoothed pose
+                                      // (identity until the marker is first seen)
     RigidPose raw_pose;               // world → camera, this frame's measurement (or the last one)
     RigidPose smoothed_pose;          // world → camera, after the pose filter
     double reprojection_error_px = 0; // RMS of the last measurement's corners
@@ -67,6 +76,7 @@ struct TrackingResult {
     glm::dvec3 cameraCentre() const; // −Rᵀ t of the smoothed pose, world metres
 };
 
+// One tracker per camera stream; not thread-safe (update() reuses per-frame buffers).
 class MarkerTracker {
 public:
     // Throws lumis::Error for invalid intrinsics or options (non-positive marker length, …).

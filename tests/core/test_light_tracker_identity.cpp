@@ -1,8 +1,10 @@
-// LightTracker on detection sequences whose truth is known (static, noisy, moving, crossing,
-// switched off, flickering, spurious, invalid), and on real detections of rendered noisy panoramas.
+// LightTracker, identity and presence: ids of static, noisy, moving and crossing lights (across
+// the seam and the poles), matching with frame gaps, confirmation, coasting, dropping, flicker,
+// spurious and invalid input, the track limit, reset and the options. (Directions, photometry,
+// jitter and lag: test_light_tracker_smoothing.cpp.)
 #include "core/error.hpp"
-#include "core/lights/detect_incident_lights.hpp"
 #include "core/pipeline/light_tracker.hpp"
+#include "support/light_sequences.hpp"
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>
@@ -10,7 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -20,108 +21,20 @@
 namespace {
 
 using lumis::Light;
-using lumis::LightEstimate;
 using lumis::LightTracker;
 using lumis::LightTrackerOptions;
 using lumis::LightTrackState;
 using lumis::TrackedLight;
+using lumis::test::alongCircle;
 using lumis::test::angleBetweenDeg;
 using lumis::test::directionFromDegrees;
-using lumis::test::makeLight;
-
-constexpr double kPi = std::numbers::pi;
-double radians(double deg) { return deg * kPi / 180.0; }
-
-LightEstimate frameOf(std::vector<Light> lights)
-{
-    LightEstimate e;
-    e.lights = std::move(lights);
-    return e;
-}
-
-Light lightAt(const glm::dvec3& direction, double irradiance = 1.0, double radius_deg = 1.0)
-{
-    Light l = makeLight(direction, irradiance);
-    l.angular_radius_deg = radius_deg;
-    return l;
-}
-
-// `d` moved by independent Gaussian tangent offsets of σ per axis (RMS angle σ√2).
-glm::dvec3 jittered(const glm::dvec3& d, double sigma_deg, std::mt19937& gen)
-{
-    std::normal_distribution<double> n(0.0, radians(sigma_deg));
-    const glm::dvec3 e1 = glm::normalize(glm::cross(d, std::abs(d.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0)));
-    const glm::dvec3 t = n(gen) * e1 + n(gen) * glm::cross(d, e1);
-    const double a = glm::length(t);
-    return a > 0.0 ? std::cos(a) * d + (std::sin(a) / a) * t : d;
-}
-
-// Direction at `angle_deg` along the great circle through `from` with unit tangent `along`.
-glm::dvec3 alongCircle(const glm::dvec3& from, const glm::dvec3& along, double angle_deg)
-{
-    return std::cos(radians(angle_deg)) * from + std::sin(radians(angle_deg)) * along;
-}
-
-const TrackedLight* findId(const LightTracker& tracker, int id)
-{
-    for (const TrackedLight& t : tracker.tracks())
-        if (t.id == id)
-            return &t;
-    return nullptr;
-}
-
-// The id of the reported light nearest `direction`, or −1.
-int reportedIdNear(const LightTracker& tracker, const glm::dvec3& direction)
-{
-    const auto& r = tracker.reportedLights();
-    int best = -1;
-    double best_angle = 180.0;
-    for (std::size_t i = 0; i < r.lights.size(); ++i) {
-        const double a = angleBetweenDeg(r.lights[i].direction, direction);
-        if (a < best_angle) {
-            best_angle = a;
-            best = r.ids[i];
-        }
-    }
-    return best;
-}
-
-// Checks that the light reported nearest each truth[k] has the id first seen there (kept in `ids`).
-void expectSameIds(const LightTracker& tracker, const std::vector<glm::dvec3>& truth, std::vector<int>& ids)
-{
-    ids.resize(truth.size(), -1);
-    for (std::size_t k = 0; k < truth.size(); ++k) {
-        const int id = reportedIdNear(tracker, truth[k]);
-        ids[k] = ids[k] < 0 ? id : ids[k];
-        EXPECT_EQ(id, ids[k]) << "light " << k;
-    }
-}
-
-double rms(const std::vector<double>& v)
-{
-    double s = 0.0;
-    for (double a : v)
-        s += a * a;
-    return std::sqrt(s / static_cast<double>(v.size()));
-}
-
-double rmsAngleAbout(const std::vector<glm::dvec3>& ds, const glm::dvec3& about)
-{
-    std::vector<double> a;
-    for (const glm::dvec3& d : ds)
-        a.push_back(angleBetweenDeg(d, about));
-    return rms(a);
-}
-
-double relativeSpread(std::vector<double> v)
-{
-    double mean = 0.0;
-    for (double x : v)
-        mean += x / static_cast<double>(v.size());
-    for (double& x : v)
-        x -= mean;
-    return rms(v) / mean;
-}
+using lumis::test::expectSameIds;
+using lumis::test::findId;
+using lumis::test::frameOf;
+using lumis::test::jittered;
+using lumis::test::lightAt;
+using lumis::test::radiansOf;
+using lumis::test::reportedIdNear;
 
 // --- identity --------------------------------------------------------------------------------
 
@@ -257,168 +170,20 @@ TEST(LightTracker, FrameIndexGapsScaleTheMotionNotTheHysteresis)
     LightTracker tracker(options);
     for (long long u = 0; u < 30; ++u) {
         const long long f = 3 * u;
-        tracker.update(frameOf({lightAt(directionFromDegrees(1.5 * static_cast<double>(f), 0.0))}), f);
+        const glm::dvec3 d = directionFromDegrees(1.5 * static_cast<double>(f), 0.0);
+        tracker.update(frameOf({lightAt(d)}), f);
         ASSERT_EQ(tracker.tracks().size(), 1u) << f;
         EXPECT_EQ(tracker.tracks()[0].id, 1);
+        if (u >= 5) { // the prediction covers the 3 frames: no lag
+            EXPECT_LT(angleBetweenDeg(tracker.tracks()[0].light.direction, d), 0.05) << f;
+        }
     }
     const TrackedLight& t = tracker.tracks()[0];
-    EXPECT_NEAR(glm::length(t.motion_per_frame), radians(1.5), radians(0.01)); // per frame, not per update
+    EXPECT_NEAR(glm::length(t.motion_per_frame), radiansOf(1.5), radiansOf(0.01)); // per frame, not per update
     for (long long u = 30; u < 33; ++u) {
         tracker.update(frameOf({}), 3 * u);
         EXPECT_EQ(tracker.reportedLights().ids.size(), u < 32 ? 1u : 0u) << "3 updates, not 3 frames";
     }
-}
-
-// --- smoothing --------------------------------------------------------------------------------
-
-class LightTrackerJitter : public ::testing::TestWithParam<double> {};
-
-TEST_P(LightTrackerJitter, StaticJitterIsCutAtLeastTwice)
-{
-    const double sigma = GetParam(); // per axis
-    const std::vector<glm::dvec3> truth = {directionFromDegrees(30.0, 20.0), directionFromDegrees(180.0, 0.0),
-                                           directionFromDegrees(0.0, 90.0), directionFromDegrees(-100.0, -45.0)};
-    std::mt19937 gen(11);
-    LightTracker tracker;
-    std::vector<double> raw, filtered;
-    std::vector<int> ids;
-    for (long long f = 0; f < 400; ++f) {
-        std::vector<Light> lights;
-        for (const glm::dvec3& d : truth)
-            lights.push_back(lightAt(jittered(d, sigma, gen)));
-        tracker.update(frameOf(lights), f);
-        if (f < 20)
-            continue;
-        expectSameIds(tracker, truth, ids);
-        for (std::size_t k = 0; k < truth.size(); ++k) {
-            raw.push_back(angleBetweenDeg(lights[k].direction, truth[k]));
-            filtered.push_back(angleBetweenDeg(findId(tracker, ids[k])->light.direction, truth[k]));
-        }
-    }
-    const double before = rms(raw), after = rms(filtered);
-    std::printf("[ jitter  ] sigma %.2f deg/axis: RMS about truth %.4f deg raw -> %.4f deg filtered (%.2fx)\n", sigma,
-                before, after, before / after);
-    EXPECT_NEAR(before, sigma * std::sqrt(2.0), 0.1 * sigma * std::sqrt(2.0)); // the input is what it claims
-    EXPECT_GE(before / after, 2.0);
-    EXPECT_EQ(tracker.tracks().size(), truth.size());
-}
-
-INSTANTIATE_TEST_SUITE_P(Sigmas, LightTrackerJitter, ::testing::Values(0.05, 0.5));
-
-TEST(LightTracker, RealDetectionsOfNoisyPanoramasAreSteadier)
-{
-    // A dim light in heavy noise, rendered with a new noise seed every frame and detected.
-    const std::vector<glm::dvec3> truth = {directionFromDegrees(30.0, 20.0), directionFromDegrees(-150.0, -10.0)};
-    lumis::test::SyntheticScene scene;
-    scene.width = 512;
-    scene.background_kind = lumis::test::Background::Noisy;
-    scene.noise_amplitude = 0.9;
-    scene.lights = {{truth[0], 5.0, glm::dvec3(6.0)}, {truth[1], 4.0, glm::dvec3(8.0)}};
-    LightTracker tracker;
-    lumis::LightDetector detector;
-    std::vector<std::vector<glm::dvec3>> raw(truth.size()), filtered(truth.size());
-    std::vector<std::vector<double>> raw_e(truth.size()), filtered_e(truth.size());
-    std::vector<int> ids;
-    for (long long f = 0; f < 80; ++f) {
-        scene.seed = static_cast<std::uint32_t>(1000 + f);
-        const LightEstimate est = detector.detect(lumis::test::renderSyntheticPanorama(scene));
-        ASSERT_EQ(est.lights.size(), truth.size()) << "frame " << f;
-        tracker.update(est, f);
-        if (f < 10)
-            continue;
-        expectSameIds(tracker, truth, ids);
-        for (std::size_t k = 0; k < truth.size(); ++k) {
-            const bool first_is_k = angleBetweenDeg(est.lights[0].direction, truth[k]) < 1.0;
-            const Light& m = est.lights[first_is_k ? 0 : 1];
-            raw[k].push_back(m.direction);
-            raw_e[k].push_back(m.irradiance);
-            filtered[k].push_back(findId(tracker, ids[k])->light.direction);
-            filtered_e[k].push_back(findId(tracker, ids[k])->light.irradiance);
-        }
-    }
-    for (std::size_t k = 0; k < truth.size(); ++k) {
-        glm::dvec3 mean(0.0);
-        for (const glm::dvec3& d : raw[k])
-            mean += d;
-        mean = glm::normalize(mean);
-        const double truth_before = rmsAngleAbout(raw[k], truth[k]), truth_after = rmsAngleAbout(filtered[k], truth[k]);
-        const double jitter_before = rmsAngleAbout(raw[k], mean), jitter_after = rmsAngleAbout(filtered[k], mean);
-        const double e_before = relativeSpread(raw_e[k]), e_after = relativeSpread(filtered_e[k]);
-        std::printf("[ jitter  ] detected light %zu: RMS about truth %.4f -> %.4f deg; about the detections' mean "
-                    "%.4f -> %.4f deg (%.2fx; the detector's bias %.4f deg stays); irradiance %.3f%% -> %.3f%%\n",
-                    k, truth_before, truth_after, jitter_before, jitter_after, jitter_before / jitter_after,
-                    angleBetweenDeg(mean, truth[k]), 100.0 * e_before, 100.0 * e_after);
-        EXPECT_GE(jitter_before / jitter_after, 2.0) << k;
-        EXPECT_LT(truth_after, truth_before) << k;
-        EXPECT_GE(e_before / e_after, 2.0) << k;
-    }
-}
-
-TEST(LightTracker, LagIsBoundedAtConstantSpeedAndVanishesAfterStopping)
-{
-    const LightTrackerOptions options;
-    const double alpha = options.direction_smoothing;
-    const glm::dvec3 from = directionFromDegrees(120.0, 30.0);
-    const glm::dvec3 along = glm::normalize(glm::cross(from, glm::normalize(glm::dvec3(0.3, -0.5, 0.8))));
-    for (const double speed : {0.2, 1.0, 4.0}) { // degrees per frame
-        LightTracker tracker(options);
-        int id = -1;
-        double lag = 0.0;
-        for (long long f = 0; f < 120; ++f) {
-            const double travelled = speed * static_cast<double>(std::min(f, 60LL)); // stops at frame 60
-            const glm::dvec3 d = alongCircle(from, along, travelled);
-            tracker.update(frameOf({lightAt(d)}), f);
-            ASSERT_EQ(tracker.tracks().size(), 1u) << speed << " " << f;
-            if (id < 0)
-                id = tracker.tracks()[0].id;
-            ASSERT_EQ(tracker.tracks()[0].id, id) << speed << " " << f;
-            const double now = angleBetweenDeg(tracker.tracks()[0].light.direction, d);
-            EXPECT_LE(now, options.max_lag_deg + 1e-9) << speed << " " << f;
-            if (f == 60) {
-                EXPECT_NEAR(lag, std::min(speed * (1.0 - alpha) / alpha, options.max_lag_deg), 1e-6) << speed;
-            }
-            if (f > 60) {
-                EXPECT_LE(now, lag + 1e-12) << "lag grows after stopping, " << speed << " " << f;
-            }
-            lag = now;
-        }
-        EXPECT_LT(lag, 1e-4) << speed; // converged on the stopped light
-    }
-}
-
-TEST(LightTracker, PhotometryIsSmoothedWithBoundedLagAndReportedStrongestFirst)
-{
-    LightTracker tracker;
-    const glm::dvec3 a = directionFromDegrees(0.0, 0.0), b = directionFromDegrees(90.0, 0.0);
-    for (long long f = 0; f < 40; ++f) {
-        Light la = lightAt(a, f < 20 ? 1.0 : 3.0), lb = lightAt(b, 2.0);
-        la.color = {1.0, 0.5, 0.25};
-        lb.color = f % 2 ? glm::dvec3(1.0, 1.0, 0.5) : glm::dvec3(0.5, 1.0, 1.0);
-        la.saturated = f >= 30;
-        tracker.update(frameOf({la, lb}), f);
-        const auto& r = tracker.reportedLights();
-        if (f < 2)
-            continue;
-        ASSERT_EQ(r.lights.size(), 2u);
-        EXPECT_GE(r.lights[0].irradiance, r.lights[1].irradiance) << f;
-        const TrackedLight* ta = findId(tracker, reportedIdNear(tracker, a));
-        EXPECT_NEAR(ta->light.irradiance, la.irradiance, 0.2 * la.irradiance + 1e-12) << f;
-        EXPECT_DOUBLE_EQ(std::max({r.lights[1].color.r, r.lights[1].color.g, r.lights[1].color.b}), 1.0);
-        if (f == 19) {
-            EXPECT_EQ(r.ids[0], reportedIdNear(tracker, b)) << "b (2) is stronger than a (1)";
-        }
-        if (f == 20) {
-            EXPECT_DOUBLE_EQ(ta->light.irradiance, 2.4) << "the 20 % bound, not α, sets the step";
-        }
-        if (f == 39) {
-            EXPECT_EQ(r.ids[0], ta->id) << "a (3) is stronger now";
-        }
-        EXPECT_EQ(ta->light.saturated, f >= 32) << f; // a vote: 3 clipped measurements to flip
-    }
-    // The alternating colour of b is averaged, not followed.
-    const TrackedLight* tb = findId(tracker, reportedIdNear(tracker, b));
-    EXPECT_GT(tb->light.color.r, 0.6);
-    EXPECT_GT(tb->light.color.b, 0.6);
 }
 
 // --- hysteresis -------------------------------------------------------------------------------
@@ -473,6 +238,7 @@ TEST(LightTracker, ASwitchedOffLightIsReportedForDropFramesMinusOneThenGone)
         for (long long f = 0; f < 20; ++f)
             tracker.update(frameOf({lightAt(directionFromDegrees(0.3 * static_cast<double>(f), 0.0), 1.0 + 0.01 * static_cast<double>(f))}), f);
         const TrackedLight last = tracker.tracks().at(0);
+        EXPECT_NEAR(glm::length(last.motion_per_frame), radiansOf(0.3), radiansOf(0.01)) << "it was moving";
         int reported_after_off = 0;
         for (long long f = 20; f < 40; ++f) {
             tracker.update(frameOf({}), f);
@@ -482,8 +248,10 @@ TEST(LightTracker, ASwitchedOffLightIsReportedForDropFramesMinusOneThenGone)
                 EXPECT_EQ(t.id, last.id);
                 EXPECT_EQ(t.state, LightTrackState::Coasting);
                 EXPECT_EQ(t.frames_missed, f - 19);
-                EXPECT_EQ(t.light.direction, last.light.direction) << "coasts with its last values";
+                EXPECT_EQ(t.light.direction, last.light.direction) << "coasts with its last values, not extrapolated";
+                EXPECT_EQ(t.light.azimuth_deg, last.light.azimuth_deg);
                 EXPECT_EQ(t.light.irradiance, last.light.irradiance);
+                EXPECT_EQ(t.motion_per_frame, last.motion_per_frame);
             }
             EXPECT_EQ(tracker.lastStats().dropped, f == 20 + drop - 1 ? 1 : 0) << drop << " " << f;
         }
@@ -577,7 +345,7 @@ TEST(LightTracker, EmptyInputManyLightsAndTheTrackLimit)
     // 100 lights ~20° apart (Fibonacci sphere), jittered, shuffled every frame.
     std::vector<glm::dvec3> truth;
     for (int i = 0; i < 100; ++i) {
-        const double z = 1.0 - (2.0 * i + 1.0) / 100.0, phi = i * kPi * (3.0 - std::sqrt(5.0));
+        const double z = 1.0 - (2.0 * i + 1.0) / 100.0, phi = i * std::numbers::pi * (3.0 - std::sqrt(5.0));
         truth.push_back({std::sqrt(1.0 - z * z) * std::cos(phi), std::sqrt(1.0 - z * z) * std::sin(phi), z});
     }
     LightTrackerOptions options;
@@ -630,10 +398,15 @@ TEST(LightTracker, RejectsInvalidOptions)
     rejects([](LightTrackerOptions& o) { o.confirm_window = 2; });
     rejects([](LightTrackerOptions& o) { o.drop_frames = 0; });
     rejects([](LightTrackerOptions& o) { o.direction_smoothing = 0.0; });
+    rejects([](LightTrackerOptions& o) { o.velocity_smoothing = 1.5; });
+    rejects([](LightTrackerOptions& o) { o.velocity_smoothing = std::numeric_limits<double>::quiet_NaN(); });
     rejects([](LightTrackerOptions& o) { o.max_lag_deg = std::numeric_limits<double>::quiet_NaN(); });
     rejects([](LightTrackerOptions& o) { o.max_photometry_lag = -1.0; });
     rejects([](LightTrackerOptions& o) { o.max_tracks = 0; });
     EXPECT_NO_THROW(LightTracker{LightTrackerOptions{}});
+    LightTrackerOptions benedict_bordner;
+    benedict_bordner.velocity_smoothing = 0.25 * 0.25 / (2.0 - 0.25);
+    EXPECT_NO_THROW(LightTracker{benedict_bordner});
 }
 
 } // namespace
