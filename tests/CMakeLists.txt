@@ -37,7 +37,7 @@ target_link_libraries(live_usage PRIVATE lumis::core lumis_warnings)
 # A still image as a 6-frame stream: the two lamps appear on the 3rd detection (confirm_frames)
 # and the unchanged frames after the first are kept, not recomputed.
 add_test(NAME docs.live_usage COMMAND live_usage ${LUMIS_DATA_DIR}/panoramas/two_lamps_warm_cool.exr 6)
-set_tests_properties(docs.live_usage PROPERTIES PASS_REGULAR_EXPRESSION "lights: 1 runs, 5 kept")
+set_tests_properties(docs.live_usage PROPERTIES PASS_REGULAR_EXPRESSION "frame 2: light 1 towards \\(-0\\.583.*lights: 1 runs, 5 kept")
 add_test(NAME cli.environment COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DDATA=${LUMIS_DATA_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_environment -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_environment_cli.cmake)
 

@@ -29,13 +29,21 @@ endfunction()
 # Raw detections: accuracy on every frame (the lamp moves 1.4° per frame, so no smoothing here).
 run_live(raw --pano-video ${OUT}/pano.avi --no-filter --change-threshold 0,0)
 check(raw 0.3 1 --raw)
-# The filtered lights: one id per lamp, the lag bounded by the filter (2°), the switched-off
-# lamp gone within drop_frames = 10 frames.
+# A dual-fisheye camera: stitched to 2048×1024 before detection.
+run_live(dual --pano-video ${OUT}/dual.avi --dual-fisheye ${OUT}/dual_fisheye.yml --no-filter --change-threshold 0,0)
+check(dual 0.3 1 --raw)
+file(READ ${OUT}/dual.stats.txt table)
+if(NOT table MATCHES "stitch +60 ")
+  message(FATAL_ERROR "with --dual-fisheye every frame must be stitched:\n${table}")
+endif()
+# The filtered lights: one id per lamp, within 1° (the lamp's path is not a great circle: the
+# filter's constant-speed model trails it by up to 0.77°), the switched-off lamp gone within
+# drop_frames = 10 frames.
 run_live(filtered --pano-video ${OUT}/pano.avi)
-check(filtered 2.5 10)
+check(filtered 1.0 10)
 # Everything a scene can use, with the AR camera tracked from its marker.
 run_live(everything --pano-video ${OUT}/pano.avi --ar-video ${OUT}/ar.avi --intrinsics ${OUT}/intrinsics.yml --uses all)
-check(everything 2.5 10 --expect-pose)
+check(everything 1.0 10 --expect-pose)
 
 # The stage table: a stage nobody consumes never runs.
 file(READ ${OUT}/filtered.stats.txt table)

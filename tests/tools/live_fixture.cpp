@@ -1,6 +1,8 @@
 // Recordings with ground truth for the `lumis live` end-to-end test (tests/cli/check_live_cli.cmake).
 //   live_fixture make DIR    writes DIR/pano.avi (1024×512 MJPEG, 30 fps: a lamp moving across
-//                            the seam, a second lamp switched off at frame kOffFrame), DIR/ar.avi
+//                            the seam, a second lamp switched off at frame kOffFrame), the same
+//                            room as a THETA S would stream it (DIR/dual.avi, 1280×720 dual
+//                            fisheye, DIR/dual_fisheye.yml), DIR/ar.avi
 //                            (640×360: an ArUco marker seen by a moving camera),
 //                            DIR/intrinsics.yml and DIR/truth.json
 //   live_fixture check DIR/truth.json LIVE.jsonl MAX_ERROR_DEG OFF_LATENCY [--expect-pose] [--raw]
@@ -9,6 +11,7 @@
 //                            the second lamp is gone within OFF_LATENCY frames of switching off,
 //                            no third light ever appears, and (--expect-pose) the marker pose is found.
 //                            --raw (unfiltered output): directions and switch-off only, no ids.
+#include "core/capture/dual_fisheye.hpp"
 #include "core/tracking/camera_intrinsics.hpp"
 #include "support/synthetic_marker.hpp"
 #include "support/synthetic_panorama.hpp"
@@ -40,7 +43,7 @@ glm::dvec3 movingLamp(int frame)
 
 const glm::dvec3 kStaticLamp = lumis::test::directionFromDegrees(-60.0, 20.0);
 
-cv::Mat panoramaFrame(int frame)
+lumis::Panorama panoramaLinear(int frame)
 {
     lumis::test::SyntheticScene scene;
     scene.width = 1024;
@@ -51,9 +54,14 @@ cv::Mat panoramaFrame(int frame)
     scene.lights.push_back({movingLamp(frame), 2.5, {0.9, 0.85, 0.7}});
     if (frame < kOffFrame)
         scene.lights.push_back({kStaticLamp, 3.0, {0.6, 0.7, 0.9}});
-    const lumis::Panorama ldr = lumis::test::toLowDynamicRange(lumis::test::renderSyntheticPanorama(scene));
+    return lumis::test::toLowDynamicRange(lumis::test::renderSyntheticPanorama(scene));
+}
+
+// Linear RGB float → 8-bit sRGB BGR, for the video writer.
+cv::Mat toVideoFrame(const cv::Mat& linear)
+{
     cv::Mat bgr8;
-    cv::Mat encoded = ldr.rgb.clone();
+    cv::Mat encoded = linear.clone();
     encoded.forEach<cv::Vec3f>([](cv::Vec3f& p, const int*) {
         for (int c = 0; c < 3; ++c)
             p[c] = p[c] <= 0.0031308f ? 12.92f * p[c] : 1.055f * std::pow(p[c], 1.0f / 2.4f) - 0.055f;
@@ -77,8 +85,9 @@ cv::Mat arFrame(int frame)
 int make(const std::string& dir)
 {
     cv::VideoWriter pano(dir + "/pano.avi", cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kFps, cv::Size(1024, 512));
+    cv::VideoWriter dual(dir + "/dual.avi", cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kFps, cv::Size(1280, 720));
     cv::VideoWriter ar(dir + "/ar.avi", cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kFps, cv::Size(640, 360));
-    if (!pano.isOpened() || !ar.isOpened()) {
+    if (!pano.isOpened() || !dual.isOpened() || !ar.isOpened()) {
         std::fprintf(stderr, "live_fixture: cannot write the videos in %s\n", dir.c_str());
         return 1;
     }
@@ -86,7 +95,9 @@ int make(const std::string& dir)
     nlohmann::json truth = {{"frames", kFrames}, {"off_frame", kOffFrame}, {"fps", kFps}};
     nlohmann::json moving = nlohmann::json::array();
     for (int f = 0; f < kFrames; ++f) {
-        pano.write(panoramaFrame(f));
+        const lumis::Panorama linear = panoramaLinear(f);
+        pano.write(toVideoFrame(linear.rgb));
+        dual.write(toVideoFrame(lumis::renderDualFisheye(linear.rgb, lumis::defaultThetaS(1280, 720), 2)));
         ar.write(arFrame(f));
         const glm::dvec3 d = movingLamp(f);
         moving.push_back({d.x, d.y, d.z});
@@ -94,6 +105,7 @@ int make(const std::string& dir)
     truth["moving"] = moving;
     truth["static"] = {kStaticLamp.x, kStaticLamp.y, kStaticLamp.z};
     std::ofstream(dir + "/truth.json") << truth.dump(1) << '\n';
+    lumis::writeDualFisheyeCalibration(dir + "/dual_fisheye.yml", lumis::defaultThetaS(1280, 720));
     lumis::writeCameraIntrinsics(dir + "/intrinsics.yml", lumis::test::smallArCamera());
     return 0;
 }

@@ -38,6 +38,13 @@ LightDetectionOptions FramePipelineOptions::liveDetectionOptions()
     return o;
 }
 
+CubeMapUpdateOptions FramePipelineOptions::liveCubeMapOptions()
+{
+    CubeMapUpdateOptions o;
+    o.size = 128;
+    return o;
+}
+
 std::array<int, kStageCount> FramePipelineOptions::filledIntervals(int every)
 {
     std::array<int, kStageCount> a{};

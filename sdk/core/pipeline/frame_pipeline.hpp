@@ -27,7 +27,7 @@ struct FramePipelineOptions {
     LightDetectionOptions detection = liveDetectionOptions();
     bool filter_lights = true;          // temporal filter: stable ids, smoothing, hysteresis
     LightTrackerOptions light_filter;
-    CubeMapUpdateOptions cube_map;      // size, per-face change threshold, forced rebuild interval
+    CubeMapUpdateOptions cube_map = liveCubeMapOptions(); // 128² faces, changed faces only
     SpecularPrefilterOptions prefilter;
     LocalSamplerOptions local_samples;
     // A 360° camera that streams two fisheye images (e.g. RICOH THETA S), stitched to this width.
@@ -46,6 +46,8 @@ struct FramePipelineOptions {
     int max_unchanged_frames = 30;
 
     static LightDetectionOptions liveDetectionOptions(); // working width 256 (docs/lights.md)
+    // 128² faces: their prefiltered chain costs half of 256²'s (docs/live.md).
+    static CubeMapUpdateOptions liveCubeMapOptions();
     static std::array<int, kStageCount> filledIntervals(int every);
 };
 
