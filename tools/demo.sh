@@ -31,3 +31,8 @@ echo "An AR frame: the sample room's panorama lights a virtual sphere composited
 mkdir -p build/demo
 "$lumis" render samples/ar_room/scene.json --out build/demo/ar_room.png
 echo "The AR frame is build/demo/ar_room.png (path-traced reference: data/ar/ar_room_warm_lamp_ar_obj.png)."
+
+echo
+echo "The live pipeline on a still 360° image as a 30-frame stream: the lights are detected once,"
+echo "confirmed by the filter on the 3rd frame, and kept while the frame does not change (docs/live.md)"
+"$lumis" live --pano-video data/panoramas/two_lamps_warm_cool.exr --frames 30 --stats --quiet
