@@ -18,3 +18,9 @@ target_link_libraries(bench_stitch PRIVATE lumis::core lumis_test_support benchm
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core
                       opencv_imgcodecs opencv_imgproc lumis_warnings)
+
+add_executable(polarization_report polarization_report.cpp)
+target_link_libraries(polarization_report PRIVATE lumis::core lumis_test_support opencv_core lumis_warnings)
+
+add_executable(bench_polarization bench_polarization.cpp)
+target_link_libraries(bench_polarization PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core lumis_warnings)

@@ -27,6 +27,12 @@ add_test(NAME cli.live COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DF
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live_cli.cmake)
 set_tests_properties(cli.live PROPERTIES TIMEOUT 600)
 
+# `lumis lights` with polarized captures, a mosaic image and a filter chain.
+add_executable(polarized_fixture tools/polarized_fixture.cpp)
+target_link_libraries(polarized_fixture PRIVATE lumis::core lumis_test_support lumis_warnings)
+add_test(NAME cli.polarization COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:polarized_fixture>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_polarization -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_polarization_cli.cmake)
+
 # Documentation snippets are compiled and run.
 add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)
 target_link_libraries(lights_usage PRIVATE lumis::core lumis_warnings)

@@ -5,11 +5,12 @@ find_package(glm REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(V4L2 REQUIRED IMPORTED_TARGET libv4l2)
 
-# The live part: one folder per capability, every source in it belongs to the library.
+# The newer capabilities: one folder each, every source in it belongs to the library.
 file(GLOB LUMIS_CORE_LIVE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/capture/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/tracking/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/polarization/*.cpp)
 
 add_library(lumis_core
   environment/cube_map.cpp
@@ -31,6 +32,7 @@ add_library(lumis_core
   lights/sphere_detector.cpp
   lights/thesis_detector.cpp
   lights/light_properties.cpp
+  lights/light_estimate.cpp
   ${LUMIS_CORE_LIVE_SOURCES}
 )
 add_library(lumis::core ALIAS lumis_core)

@@ -28,6 +28,7 @@ void validate(const LightDetectionOptions& o)
             "merge_angle_deg", "must be in [0, 180]");
     require(o.max_lights >= 0, "max_lights", "must be >= 0");
     require(std::isfinite(o.detection_ratio) && o.detection_ratio > 1.0, "detection_ratio", "must be > 1");
+    require(std::isfinite(o.min_radiance) && o.min_radiance >= 0.0, "min_radiance", "must be finite and >= 0");
     require(std::isfinite(o.min_contrast) && o.min_contrast >= 1.0, "min_contrast", "must be >= 1");
     require(std::isfinite(o.min_contrast_saturated) && o.min_contrast_saturated >= 1.0,
             "min_contrast_saturated", "must be >= 1");

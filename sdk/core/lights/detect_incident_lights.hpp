@@ -18,6 +18,8 @@ struct LightDetectionOptions {
 
     // Sphere mode.
     double detection_ratio = 8.0;     // candidate pixels exceed this × the background luminance
+    double min_radiance = 0.0;        // and this luminance (a static threshold, e.g. behind
+                                      // polarizing films: polarization/false_light.hpp); 0 = none
     double min_contrast = 4.0;        // a light's mean radiance ÷ its surroundings; lit walls,
                                       // hot spots and sky gradients stay below it
     double min_contrast_saturated = 1.5; // same for clipped LDR lights (clipping hides contrast)

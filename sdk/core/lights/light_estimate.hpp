@@ -13,6 +13,16 @@ enum class LightDetectionMode {
     Thesis, // Alhakamy (2020): 8-bit luminance, blur, median threshold, morphology, contours
 };
 
+// A light's polarization, summed over its region (docs/polarization.md); measured only when
+// polarized captures were given.
+struct LightPolarization {
+    bool measured = false;
+    double dolp = 0.0;           // degree of linear polarization of the region's summed Stokes vector
+    double aolp_deg = 0.0;       // its angle, [0, 180): 0 = local vertical, 90 = local horizontal
+    double dolp_threshold = 0.0; // above this the region counts as polarized (grows as S0 falls)
+    bool uncertain = false;      // saturated pixels in a capture: DoLP unreliable, not judged
+};
+
 struct Light {
     glm::dvec3 direction{0.0, 0.0, 1.0}; // unit vector from the scene towards the light (world)
     double azimuth_deg = 0.0;            // from +Y towards +X, (−180, 180]
@@ -27,10 +37,31 @@ struct Light {
     double shadow_softness = 0.0;        // 0 = hard (point-like) … 1 = fully soft (broad), see docs/lights.md
     bool saturated = false;              // the source clipped inside the light: intensity and
                                          // irradiance are lower bounds
+    LightPolarization polarization;
+};
+
+// Why a measured candidate is not among the lights. Nothing is dropped silently: the estimate
+// keeps these so a user can see, and override, each decision.
+enum class RejectionReason {
+    Reflection, // clearly polarized: a specular reflection off a dielectric (glass, floor, screen)
+    Glare,      // bright, but without an emitter's contrast or sharp edges: a lit wall, a hot spot,
+                // a halo around a light
+    Uncertain,  // polarization unreliable (saturated) and the options reject such candidates
+    Weak,       // delivers less than min_power_fraction of the map's irradiance
+    TooMany,    // beyond max_lights
+};
+
+const char* toString(RejectionReason reason);
+
+struct RejectedLight {
+    Light light;            // measured like a light
+    RejectionReason reason;
+    std::string detail;     // the numbers behind the decision, e.g. "DoLP 0.41 > 0.03"
 };
 
 struct LightEstimate {
     std::vector<Light> lights;       // strongest first (by irradiance)
+    std::vector<RejectedLight> rejected; // candidates that are not lights, and why (sphere mode)
     int width = 0, height = 0;       // of the panorama
     int working_width = 0;           // resolution the regions were found at
     double background_luminance = 0; // robust (solid-angle-weighted median) luminance of the map

@@ -8,6 +8,8 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <cmath>
 
 namespace lumis::detail {
@@ -88,6 +90,7 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
     double threshold = opt.detection_ratio * background;
     if (pano.isLowDynamicRange())
         threshold = std::min(threshold, 0.75 * pano.clip_level);
+    threshold = std::max(threshold, opt.min_radiance);
     est.threshold = threshold;
 
     // The power rule, applied early and loosely (the region at the working resolution misses the
@@ -118,6 +121,15 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
         if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough) {
             lights.push_back(light);
             excess_sh.push_back(sh);
+        } else if (light.solid_angle_sr > 0.0) {
+            char detail[160];
+            if (shape.contrast < needed)
+                std::snprintf(detail, sizeof detail, "contrast %.2f < %.2f", shape.contrast, needed);
+            else if (!sharp)
+                std::snprintf(detail, sizeof detail, "soft edges: flatness %.2f < %.2f", shape.flatness, opt.min_flatness);
+            else
+                std::snprintf(detail, sizeof detail, "clipped core of %d px (a glint)", shape.core_pixels);
+            est.rejected.push_back({light, RejectionReason::Glare, detail});
         }
     }
     sortByIrradiance(lights, excess_sh);
@@ -127,12 +139,18 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
     // cannot judge it: clipped lights are kept (docs/lights.md discusses what that costs in LDR).
     for (std::size_t k = lights.size(); k-- > 0;) {
         if (!lights[k].saturated && lights[k].irradiance < min_power) {
+            char detail[160];
+            std::snprintf(detail, sizeof detail, "%.2g%% of the map's irradiance < %.2g%%",
+                          100.0 * lights[k].irradiance / std::max(stats.total_irradiance, 1e-300), 100.0 * opt.min_power_fraction);
+            est.rejected.push_back({lights[k], RejectionReason::Weak, detail});
             lights.erase(lights.begin() + static_cast<std::ptrdiff_t>(k));
             excess_sh.erase(excess_sh.begin() + static_cast<std::ptrdiff_t>(k));
         }
     }
     sortByIrradiance(lights, excess_sh);
     if (static_cast<int>(lights.size()) > opt.max_lights) {
+        for (std::size_t k = static_cast<std::size_t>(opt.max_lights); k < lights.size(); ++k)
+            est.rejected.push_back({lights[k], RejectionReason::TooMany, "beyond max_lights = " + std::to_string(opt.max_lights)});
         lights.resize(static_cast<std::size_t>(opt.max_lights));
         excess_sh.resize(static_cast<std::size_t>(opt.max_lights));
     }

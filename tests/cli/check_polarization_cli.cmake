@@ -1,0 +1,60 @@
+# `lumis lights` with polarization, as a user runs it: four captures (--pol), a mosaic sensor
+# image (--mosaic) and a panorama shot through films (--filter-chain), on the polarized room of
+# the false-light tests. Invoked by CTest with -DLUMIS=<binary> -DFIXTURE=<polarized_fixture> -DOUT=<dir>.
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+execute_process(COMMAND ${FIXTURE} ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "polarized_fixture failed (${rc}): ${err}")
+endif()
+
+function(expect_lights name lights reflections)
+  execute_process(COMMAND ${LUMIS} lights ${ARGN} --json OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "lumis lights ${ARGN} failed (${rc}): ${err}")
+  endif()
+  string(JSON n LENGTH "${out}" lights)
+  string(JSON nr LENGTH "${out}" rejected)
+  set(found 0)
+  if(nr GREATER 0)
+    math(EXPR last "${nr} - 1")
+    foreach(i RANGE ${last})
+      string(JSON reason GET "${out}" rejected ${i} reason)
+      if(reason STREQUAL "reflection")
+        math(EXPR found "${found} + 1")
+      endif()
+    endforeach()
+  endif()
+  if(NOT n EQUAL ${lights} OR NOT found EQUAL ${reflections})
+    message(FATAL_ERROR "lumis lights ${name}: expected ${lights} lights and ${reflections} rejected reflections, got ${n} and ${found}:\n${out}")
+  endif()
+  if(n GREATER 0 AND reflections GREATER 0)
+    string(JSON dolp GET "${out}" lights 0 polarization dolp)
+    message(STATUS "${name}: ${n} lights (first DoLP ${dolp}), ${found} reflections rejected")
+  endif()
+endfunction()
+
+# Without polarization the floor mirrors two more lights; with the captures they are rejected.
+expect_lights(s0 2 2 --pol 0:${OUT}/pol_0.exr,45:${OUT}/pol_45.exr,90:${OUT}/pol_90.exr,135:${OUT}/pol_135.exr)
+expect_lights(mosaic 2 2 --mosaic ${OUT}/mosaic.exr)
+# The thesis' films: the clipped white wall is a light without them, not with them.
+expect_lights(bare 3 0 ${OUT}/bare.png)
+expect_lights(chain 2 0 ${OUT}/chain.png --filter-chain 0,45,90)
+execute_process(COMMAND ${LUMIS} lights ${OUT}/chain.png --filter-chain 0,45,90 OUTPUT_VARIABLE table RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT table MATCHES "unpolarized transmission 0.125")
+  message(FATAL_ERROR "lumis lights --filter-chain should print the chain's transmission:\n${table}")
+endif()
+execute_process(COMMAND ${LUMIS} lights --pol 0:${OUT}/pol_0.exr,45:${OUT}/pol_45.exr,90:${OUT}/pol_90.exr,135:${OUT}/pol_135.exr
+                OUTPUT_VARIABLE table RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT table MATCHES "reflection +DoLP")
+  message(FATAL_ERROR "lumis lights --pol should list the rejected reflections with their DoLP:\n${table}")
+endif()
+
+# Errors a user can act on.
+foreach(args "--pol;0:${OUT}/pol_0.exr,45:${OUT}/pol_45.exr" "--pol;zero:${OUT}/pol_0.exr" "--mosaic;${OUT}/missing.exr"
+             "${OUT}/chain.png;--filter-chain;0,90" "${OUT}/chain.png;--filter-chain;0,x" "--pol;0:${OUT}/pol_0.exr;${OUT}/chain.png")
+  execute_process(COMMAND ${LUMIS} lights ${args} RESULT_VARIABLE r OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(r EQUAL 0 OR e STREQUAL "")
+    message(FATAL_ERROR "lumis lights ${args}: expected an error, got rc=${r}")
+  endif()
+endforeach()
