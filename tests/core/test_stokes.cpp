@@ -106,6 +106,16 @@ TEST(Stokes, FourAnglesReduceToTheClosedForm)
         }
 }
 
+TEST(Stokes, NoiseGainsOfThreeEquallySpacedAngles)
+{
+    const lumis::StokesLeastSquares fit = lumis::stokesLeastSquares({0.0, 60.0, 120.0});
+    EXPECT_NEAR(fit.noise_gain[0], 4.0 / 3.0, 1e-12);
+    EXPECT_NEAR(fit.noise_gain[1], 8.0 / 3.0, 1e-12);
+    EXPECT_NEAR(fit.noise_gain[2], 8.0 / 3.0, 1e-12);
+    for (double p : fit.pinv[0])
+        EXPECT_NEAR(p, 2.0 / 3.0, 1e-12); // S0 = (2/3) Σ I_k
+}
+
 void expectRoundTrip(const std::vector<double>& angles)
 {
     const Truth t = makeTruth(66, 11); // 66 = 16·4 + 2: SIMD and scalar pixels

@@ -6,10 +6,9 @@
 #include "core/sphere/spherical_cap.hpp"
 
 #include <glm/geometric.hpp>
-#include <glm/mat3x3.hpp>
-#include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -20,20 +19,6 @@ void require(bool ok, const char* option, const char* what)
 {
     if (!ok)
         throw Error(std::string("FalseLightOptions.") + option + ": " + what);
-}
-
-// Variance factors of the least-squares S0 and S1/S2 per unit capture variance: the diagonal
-// of (AᵀA)⁻¹ for the rows A_k = ½ (1, cos 2α_k, sin 2α_k). 4 equally spaced angles: 1 and 2.
-glm::dvec3 stokesVarianceFactors(const std::vector<double>& analyser_deg)
-{
-    glm::dmat3 ata(0.0);
-    for (double a : analyser_deg) {
-        const double t = equirect::radians(2.0 * a);
-        const glm::dvec3 row(0.5, 0.5 * std::cos(t), 0.5 * std::sin(t));
-        ata += glm::outerProduct(row, row);
-    }
-    const glm::dmat3 inv = glm::inverse(ata);
-    return {inv[0][0], inv[1][1], inv[2][2]};
 }
 
 struct RegionSums {
@@ -132,7 +117,9 @@ void rejectFalseLights(LightEstimate& estimate, const StokesImage& stokes, const
     const EquirectGrid grid(stokes.s0.cols, stokes.s0.rows);
     if (stokes.analyser_deg.size() < 3)
         throw Error("rejectFalseLights: the Stokes image does not list the 3 or more analyser angles it was fitted from");
-    const glm::dvec3 factors = stokesVarianceFactors(stokes.analyser_deg);
+    // The least-squares noise gains: var(S_i) per unit capture variance (4 equal steps: 1, 2, 2).
+    const std::array<double, 3> gains = stokesLeastSquares(stokes.analyser_deg).noise_gain;
+    const glm::dvec3 factors(gains[0], gains[1], gains[2]);
     std::vector<RowSpan> spans;
 
     for (RejectedLight& r : estimate.rejected)

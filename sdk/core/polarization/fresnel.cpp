@@ -110,7 +110,8 @@ double reflectedDegreeOfPolarization(double n, double incidence_deg)
 StokesVector reflectedStokes(double intensity, double n, double incidence_deg, double s_direction_deg)
 {
     if (!std::isfinite(intensity) || intensity < 0.0)
-        throw Error("reflected Stokes vector: incident intensity " + std::to_string(intensity) + " must be finite and ≥ 0");
+        throw Error("reflected Stokes vector: incident intensity " + std::to_string(intensity) +
+                    " must be finite and ≥ 0");
     if (!std::isfinite(s_direction_deg))
         throw Error("reflected Stokes vector: the s direction's angle must be finite");
     const FresnelReflectance f = fresnelReflectance(n, incidence_deg);

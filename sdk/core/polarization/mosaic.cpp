@@ -238,7 +238,8 @@ std::vector<PolarizedCapture> demosaicToCaptures(const cv::Mat& mosaic, Demosaic
             cv::merge(std::vector<cv::Mat>{images[a], images[a], images[a]}, rgb);
         PolarizedCapture capture;
         capture.analyser_deg = kMosaicAnglesDeg[a];
-        capture.image = makePanorama(rgb, source + " (analyser " + std::to_string(static_cast<int>(kMosaicAnglesDeg[a])) + "°)", clip);
+        const std::string angle = std::to_string(static_cast<int>(kMosaicAnglesDeg[a]));
+        capture.image = makePanorama(rgb, source + " (analyser " + angle + "°)", clip);
         captures.push_back(std::move(capture));
     }
     return captures;

@@ -36,7 +36,8 @@ std::string degrees(double a)
 
 std::string describe(const PolarizedCapture& c, std::size_t k)
 {
-    return "polarized capture " + std::to_string(k) + " ('" + c.image.source + "', analyser " + degrees(c.analyser_deg) + ")";
+    return "polarized capture " + std::to_string(k) + " ('" + c.image.source + "', analyser " +
+           degrees(c.analyser_deg) + ")";
 }
 
 double reduced(double a) // [0, 180)
@@ -175,8 +176,8 @@ StokesLeastSquares stokesLeastSquares(const std::vector<double>& analyser_deg)
                 same = i;
         }
         if (same < distinct.size()) {
-            repeats += "; capture " + std::to_string(k) + " at " + degrees(a) + " repeats capture " + std::to_string(first[same]) +
-                       " at " + degrees(analyser_deg[first[same]]);
+            repeats += "; capture " + std::to_string(k) + " at " + degrees(a) + " repeats capture " +
+                       std::to_string(first[same]) + " at " + degrees(analyser_deg[first[same]]);
         } else {
             distinct.push_back(m);
             first.push_back(k);
@@ -248,7 +249,8 @@ void computeStokes(const std::vector<PolarizedCapture>& captures, StokesImage& o
         if (m.empty())
             throw Error(describe(captures[k], k) + " is empty (0 pixels)");
         if (m.type() != CV_32FC3)
-            throw Error(describe(captures[k], k) + " must be linear RGB float (CV_32FC3), got " + cv::typeToString(m.type()));
+            throw Error(describe(captures[k], k) + " must be linear RGB float (CV_32FC3), got " +
+                        cv::typeToString(m.type()));
         if (m.cols != 2 * m.rows)
             throw Error(describe(captures[k], k) + " is " + size(m) + ": a panorama must be twice as wide as it is high");
         if (m.size() != ref.size())

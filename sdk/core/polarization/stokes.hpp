@@ -40,13 +40,18 @@ struct StokesImage {
 // Least-squares Stokes from ≥ 3 captures at distinct angles (mod 180°), all of one size and 2:1.
 // Throws lumis::Error naming the capture for fewer than 3 angles, degenerate angle sets (all equal
 // mod 90° …), size mismatches or empty images. NaN/Inf pixels give NaN Stokes there.
+// residual_var = Σ_k r_k² / (K − 3) of the luminance fit: unbiased for one capture's luminance
+// noise variance, so Var(S1) ≈ noise_gain[1] · residual_var (see stokesLeastSquares). A non-finite
+// value in any channel of any capture makes the whole pixel NaN (s0, s1, s2, residual_var); +Inf
+// also counts as saturated, NaN does not.
 StokesImage computeStokes(const std::vector<PolarizedCapture>& captures);
 // The same into `out`, whose buffers are reused when the size is unchanged (a live stream).
 void computeStokes(const std::vector<PolarizedCapture>& captures, StokesImage& out);
 
 // The fit for one angle set, computed once per call: S_i = Σ_k pinv[i][k] I_k (the 3×K
 // pseudo-inverse of the rows ½ (1, cos 2α_k, sin 2α_k)). noise_gain[i] = Σ_k pinv[i][k]² is
-// Var(S_i) per unit variance of one capture's pixel (0/45/90/135: ¼·4 = 1 for S0, 2 for S1, S2).
+// Var(S_i) per unit variance of one capture's pixel, = diag((AᵀA)⁻¹) (0/45/90/135: 1 for S0, 2 for
+// S1 and S2; 0/60/120: 4/3 and 8/3).
 // Throws lumis::Error for non-finite angles, fewer than 3 distinct angles (mod 180°) or a set
 // whose normal matrix is (numerically) singular.
 struct StokesLeastSquares {
