@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libopenscenegraph-dev openscenegraph libtinygltf-dev libstb-dev
   libegl-dev libgl1-mesa-dri libegl-mesa0
-  libv4l-dev
+  libv4l-dev libopenmesh-dev
 )
 
 missing=()

@@ -2,6 +2,7 @@
 # frame pipeline. GLM + OpenCV + V4L2 only: no OpenGL, no OSG.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco)
 find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED) # no version file is shipped (NOTES-deps.md)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(V4L2 REQUIRED IMPORTED_TARGET libv4l2)
 
@@ -10,7 +11,8 @@ file(GLOB LUMIS_CORE_LIVE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/capture/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/tracking/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/polarization/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/polarization/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp)
 
 add_library(lumis_core
   environment/cube_map.cpp
@@ -40,6 +42,6 @@ target_include_directories(lumis_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
 set_target_properties(lumis_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(lumis_core
   PUBLIC glm::glm opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco PkgConfig::V4L2
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_aruco PkgConfig::V4L2 OpenMeshCore OpenMeshTools
           $<BUILD_INTERFACE:lumis_warnings>)
 target_compile_features(lumis_core PUBLIC cxx_std_20)

@@ -26,6 +26,7 @@ add_library(lumis_scene
   nodes/video_background.cpp
   nodes/shadow_catcher.cpp
   nodes/horizontal_plane.cpp
+  nodes/real_scene_mesh.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
   live/live_ar_scene.cpp

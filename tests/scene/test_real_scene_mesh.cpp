@@ -1,0 +1,130 @@
+// The reconstructed real scene as a node: as a depth-only occluder it hides the virtual object
+// behind it and draws nothing itself; coloured from the camera it shows the camera's colours
+// where its vertices project; as a shadow receiver it carries the receive mask; bad triangles
+// and frames are handled.
+#include "core/error.hpp"
+#include "scene/gltf/gltf_loader.hpp"
+#include "scene/nodes/real_scene_mesh.hpp"
+#include "scene/nodes/shadowed_scene.hpp"
+#include "scene/render/offscreen_renderer.hpp"
+#include "scene/render/pinhole_projection.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <osg/Group>
+#include <osg/Material>
+
+#include <string>
+
+namespace {
+
+const std::string kSphere = std::string(LUMIS_DATA_DIR) + "/models/sphere.glb";
+
+// 128×96 camera at (0, −1.5, 0.15) looking along +Y (image up = +Z).
+lumis::PinholeCamera frontCamera()
+{
+    lumis::PinholeCamera c;
+    c.width = 128;
+    c.height = 96;
+    c.fx = c.fy = 120.0;
+    c.cx = 63.5;
+    c.cy = 47.5;
+    // Rows of R (world → camera): x_cam = +X, y_cam (down) = −Z, z_cam (forward) = +Y.
+    c.rotation = glm::transpose(glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0)));
+    c.translation = -(c.rotation * glm::dvec3(0.0, -1.5, 0.15));
+    return c;
+}
+
+// A vertical quad at y = y0 covering x ∈ [x0, x1], z ∈ [−1, 1], facing −Y (the camera).
+lumis::Mesh wall(double x0, double x1, double y0)
+{
+    lumis::Mesh m;
+    m.vertices = {{x0, y0, -1.0}, {x1, y0, -1.0}, {x1, y0, 1.0}, {x0, y0, 1.0}};
+    m.triangles = {{{0, 1, 2}}, {{0, 2, 3}}};
+    return m;
+}
+
+cv::Mat render(osg::Node* scene, const lumis::PinholeCamera& camera)
+{
+    lumis::OffscreenRenderer renderer(camera.width, camera.height);
+    renderer.setScene(scene);
+    osg::Matrixd view, projection;
+    lumis::cameraMatrices(camera, camera.width, camera.height, view, projection);
+    renderer.setCamera(view, projection);
+    renderer.setClearColor(osg::Vec4(0.0f, 0.0f, 1.0f, 1.0f));
+    return renderer.renderRgbaFloat();
+}
+
+int countNotClear(const cv::Mat& rgba, int x0, int x1)
+{
+    int n = 0;
+    for (int y = 0; y < rgba.rows; ++y)
+        for (int x = x0; x < x1; ++x) {
+            const cv::Vec4f p = rgba.at<cv::Vec4f>(y, x);
+            n += (std::abs(p[0]) > 1e-3f || std::abs(p[2] - 1.0f) > 1e-3f) ? 1 : 0;
+        }
+    return n;
+}
+
+TEST(RealSceneMesh, AnOccluderHidesTheVirtualObjectBehindItAndDrawsNothing)
+{
+    const lumis::PinholeCamera camera = frontCamera();
+    osg::ref_ptr<osg::Group> scene = new osg::Group;
+    scene->addChild(lumis::loadGltf(kSphere)); // radius 0.15 at the origin, fixed-function lit
+    const cv::Mat alone = render(scene.get(), camera);
+    const int left = countNotClear(alone, 0, 64), right = countNotClear(alone, 64, 128);
+    ASSERT_GT(left, 200);
+    ASSERT_GT(right, 200);
+
+    // A real wall in front of the sphere's left half (x < 0, at y = −0.5).
+    osg::ref_ptr<lumis::RealSceneMesh> occluder = new lumis::RealSceneMesh(lumis::RealMeshRole::Occluder);
+    occluder->setMesh(wall(-1.0, 0.0, -0.5));
+    EXPECT_EQ(occluder->triangleCount(), 2);
+    scene->addChild(occluder);
+    const cv::Mat hidden = render(scene.get(), camera);
+    EXPECT_EQ(countNotClear(hidden, 0, 63), 0) << "the sphere behind the real wall, and the wall itself, must not be drawn";
+    EXPECT_EQ(countNotClear(hidden, 65, 128), countNotClear(alone, 65, 128)); // the right half is untouched
+}
+
+TEST(RealSceneMesh, CameraColouredVerticesTakeTheFramesColours)
+{
+    const lumis::PinholeCamera camera = frontCamera();
+    cv::Mat frame(camera.height, camera.width, CV_32FC3);
+    for (int y = 0; y < frame.rows; ++y)
+        for (int x = 0; x < frame.cols; ++x)
+            frame.at<cv::Vec3f>(y, x) = cv::Vec3f(static_cast<float>(x) / 127.0f, static_cast<float>(y) / 95.0f, 0.25f);
+    osg::ref_ptr<lumis::RealSceneMesh> mesh = new lumis::RealSceneMesh(lumis::RealMeshRole::CameraColoured);
+    lumis::Mesh m;
+    m.vertices = {{-0.3, 0.0, -0.15}, {0.3, 0.0, -0.15}, {0.3, 0.0, 0.45}, {-0.3, 0.0, 0.45}}; // inside the view
+    m.triangles = {{{0, 1, 2}}, {{0, 2, 3}}};
+    m.vertices.push_back({0.0, -3.0, 0.0}); // behind the camera: keeps its colour
+    m.triangles.push_back({{0, 1, 4}});
+    mesh->setMesh(m);
+    EXPECT_EQ(mesh->colourFromCamera(frame, camera), 4);
+    const cv::Mat image = render(mesh.get(), camera);
+    // The quad's centre projects to the principal point: the frame's colour there.
+    const cv::Vec4f centre = image.at<cv::Vec4f>(47, 63);
+    EXPECT_NEAR(centre[0], 63.0f / 127.0f, 0.03f);
+    EXPECT_NEAR(centre[1], 47.0f / 95.0f, 0.03f);
+    EXPECT_NEAR(centre[2], 0.25f, 0.01f);
+
+    EXPECT_THROW(mesh->colourFromCamera(cv::Mat(10, 10, CV_32FC3), camera), lumis::Error);
+    EXPECT_THROW(mesh->colourFromCamera(cv::Mat(96, 128, CV_32FC1), camera), lumis::Error);
+}
+
+TEST(RealSceneMesh, ShadowReceiverMaskAndBadTriangles)
+{
+    osg::ref_ptr<lumis::RealSceneMesh> floor = new lumis::RealSceneMesh(lumis::RealMeshRole::ShadowReceiver);
+    EXPECT_EQ(floor->getNodeMask(), lumis::kReceivesShadowMask);
+    lumis::Mesh m = wall(0.0, 1.0, 0.0);
+    m.triangles.push_back({{0, 1, 7}});   // index out of range
+    m.triangles.push_back({{-1, 1, 2}});
+    floor->setMesh(m);
+    EXPECT_EQ(floor->triangleCount(), 2);
+    EXPECT_EQ(floor->skippedTriangles(), 2);
+    floor->setMesh(lumis::Mesh{}); // empty: nothing to draw, no crash
+    EXPECT_EQ(floor->triangleCount(), 0);
+    EXPECT_EQ(floor->vertexCount(), 0);
+}
+
+} // namespace
