@@ -24,3 +24,13 @@ target_link_libraries(polarization_report PRIVATE lumis::core lumis_test_support
 
 add_executable(bench_polarization bench_polarization.cpp)
 target_link_libraries(bench_polarization PRIVATE lumis::core lumis_test_support benchmark::benchmark opencv_core lumis_warnings)
+
+add_executable(bench_planes bench_planes.cpp)
+target_link_libraries(bench_planes PRIVATE lumis::core lumis_test_support benchmark::benchmark lumis_warnings)
+
+add_executable(geometry_report geometry_report.cpp)
+target_link_libraries(geometry_report PRIVATE lumis::core lumis_test_support lumis_warnings)
+target_compile_definitions(geometry_report PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}")
+
+add_executable(bench_surface bench_surface.cpp)
+target_link_libraries(bench_surface PRIVATE lumis::core lumis_test_support benchmark::benchmark lumis_warnings)

@@ -1,5 +1,5 @@
 find_package(nlohmann_json REQUIRED)
-add_executable(lumis main.cpp lights_command.cpp cubemap_command.cpp sh_command.cpp live_command.cpp)
+add_executable(lumis main.cpp lights_command.cpp cubemap_command.cpp sh_command.cpp live_command.cpp geometry_commands.cpp)
 target_link_libraries(lumis PRIVATE lumis::core nlohmann_json::nlohmann_json lumis_warnings)
 if(LUMIS_BUILD_SCENE)
   target_sources(lumis PRIVATE render_command.cpp)

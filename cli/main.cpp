@@ -21,6 +21,9 @@ constexpr const char* kUsage =
     "         print the order-2 spherical-harmonic coefficients of the panorama\n"
     "  live (--pano-device DEV | --pano-video FILE) [--ar-device DEV | --ar-video FILE] [--scene SCENE.json] [--stats]\n"
     "         run the live pipeline: one JSON line per frame, computing only what the scene uses\n"
+    "  planes CLOUD [--json]          planes in a point cloud (floors, walls, tables)\n"
+    "  mesh CLOUD --voxel 0.04 --out MESH.ply   a surface from a point cloud (SDF + marching cubes)\n"
+    "  compare MESH --truth TRUTH     signed-distance statistics, Chamfer and Hausdorff against a truth mesh\n"
     "  render SCENE.json --out FRAME.png [--size WxH]\n"
     "         render an AR scene offscreen and write the composite (with the scene layer)\n"
     "run 'lumis COMMAND --help' for a command's options\n";
@@ -43,6 +46,12 @@ int main(int argc, char** argv)
             return lumis::cli::shCommand(rest);
         if (std::strcmp(argv[1], "live") == 0)
             return lumis::cli::liveCommand(rest);
+        if (std::strcmp(argv[1], "planes") == 0)
+            return lumis::cli::planesCommand(rest);
+        if (std::strcmp(argv[1], "mesh") == 0)
+            return lumis::cli::meshCommand(rest);
+        if (std::strcmp(argv[1], "compare") == 0)
+            return lumis::cli::compareCommand(rest);
 #ifdef LUMIS_HAVE_SCENE
         if (std::strcmp(argv[1], "render") == 0)
             return lumis::cli::renderCommand(rest);

@@ -33,6 +33,13 @@ target_link_libraries(polarized_fixture PRIVATE lumis::core lumis_test_support l
 add_test(NAME cli.polarization COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:polarized_fixture>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_polarization -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_polarization_cli.cmake)
 
+# `lumis planes`, `lumis mesh` and `lumis compare` on a generated room and the Stanford bunny.
+add_executable(geometry_fixture tools/geometry_fixture.cpp)
+target_link_libraries(geometry_fixture PRIVATE lumis::core lumis_warnings)
+add_test(NAME cli.geometry COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:geometry_fixture>
+         -DDATA=${LUMIS_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_geometry -DSCENE=${LUMIS_BUILD_SCENE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_geometry_cli.cmake)
+set_tests_properties(cli.geometry PROPERTIES TIMEOUT 600)
+
 # Documentation snippets are compiled and run.
 add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)
 target_link_libraries(lights_usage PRIVATE lumis::core lumis_warnings)

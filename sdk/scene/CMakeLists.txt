@@ -17,6 +17,7 @@ add_library(lumis_scene
   render/pinhole_projection.cpp
   gltf/gltf_loader.cpp
   gltf/tangent_space.cpp
+  gltf/gltf_mesh_writer.cpp
   materials/material_definition.cpp
   materials/material_program.cpp
   nodes/light_rig.cpp

@@ -1,9 +1,10 @@
 // The reconstructed real scene as a node: as a depth-only occluder it hides the virtual object
 // behind it and draws nothing itself; coloured from the camera it shows the camera's colours
 // where its vertices project; as a shadow receiver it carries the receive mask; bad triangles
-// and frames are handled.
+// and frames are handled; a mesh written as .glb loads back in place.
 #include "core/error.hpp"
 #include "scene/gltf/gltf_loader.hpp"
+#include "scene/gltf/gltf_mesh_writer.hpp"
 #include "scene/nodes/real_scene_mesh.hpp"
 #include "scene/nodes/shadowed_scene.hpp"
 #include "scene/render/offscreen_renderer.hpp"
@@ -11,9 +12,11 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <osg/ComputeBoundsVisitor>
 #include <osg/Group>
 #include <osg/Material>
 
+#include <filesystem>
 #include <string>
 
 namespace {
@@ -125,6 +128,32 @@ TEST(RealSceneMesh, ShadowReceiverMaskAndBadTriangles)
     floor->setMesh(lumis::Mesh{}); // empty: nothing to draw, no crash
     EXPECT_EQ(floor->triangleCount(), 0);
     EXPECT_EQ(floor->vertexCount(), 0);
+}
+
+} // namespace
+
+namespace {
+
+// A reconstructed mesh written as .glb reads back through the glTF loader where it was (Z up).
+TEST(GltfMeshWriter, AWrittenMeshLoadsBackInPlace)
+{
+    lumis::Mesh m;
+    m.vertices = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 2.0, 0.0}, {0.0, 0.0, 3.0}};
+    m.triangles = {{{0, 2, 1}}, {{0, 1, 3}}, {{0, 3, 2}}, {{1, 2, 3}}};
+    const std::string path = (std::filesystem::temp_directory_path() / "lumis_real_scene_test.glb").string();
+    lumis::writeMeshGlb(path, m);
+    osg::ref_ptr<osg::Node> node = lumis::loadGltf(path);
+    osg::ComputeBoundsVisitor bounds;
+    node->accept(bounds);
+    const osg::BoundingBox& b = bounds.getBoundingBox();
+    EXPECT_NEAR(b.xMax(), 1.0, 1e-6);
+    EXPECT_NEAR(b.yMax(), 2.0, 1e-6); // +Y stays +Y, +Z stays +Z through the Y-up file
+    EXPECT_NEAR(b.zMax(), 3.0, 1e-6);
+    EXPECT_NEAR(b.zMin(), 0.0, 1e-6);
+    std::filesystem::remove(path);
+
+    m.triangles.push_back({{0, 1, 9}});
+    EXPECT_THROW(lumis::writeMeshGlb(path, m), lumis::Error);
 }
 
 } // namespace

@@ -1,0 +1,76 @@
+// Mesh files through OpenMesh's readers and writers; lumis::Error names the file on failure.
+#include "core/geometry/mesh.hpp"
+
+#include "core/error.hpp"
+#include "core/geometry/openmesh_bridge.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace lumis {
+namespace {
+
+std::string extensionOf(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+} // namespace
+
+Mesh readMesh(const std::string& path)
+{
+    const std::string ext = extensionOf(path);
+    if (ext != ".off" && ext != ".ply" && ext != ".obj")
+        throw Error("readMesh: " + path + ": unsupported extension '" + ext + "' (use .off, .ply or .obj)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw Error("readMesh: " + path + ": no such file");
+    if (std::filesystem::file_size(path, ec) == 0)
+        throw Error("readMesh: " + path + ": the file is empty");
+    OpenTriMesh om;
+    om.request_vertex_normals();
+    OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal;
+    if (!OpenMesh::IO::read_mesh(om, path, opt))
+        throw Error("readMesh: " + path + ": not a readable " + ext.substr(1) + " mesh (bad header or truncated data)");
+    if (om.n_vertices() == 0)
+        throw Error("readMesh: " + path + ": the mesh has no vertices");
+    if (!opt.vertex_has_normal())
+        om.release_vertex_normals();
+    Mesh mesh = fromOpenMesh(om);
+    for (const auto& v : mesh.vertices)
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+            throw Error("readMesh: " + path + ": a vertex has a NaN or infinite coordinate");
+    return mesh;
+}
+
+void writeMesh(const std::string& path, const Mesh& mesh)
+{
+    const std::string ext = extensionOf(path);
+    if (ext != ".ply" && ext != ".obj")
+        throw Error("writeMesh: " + path + ": unsupported extension '" + ext + "' (use .ply or .obj)");
+    std::size_t rejected = 0;
+    OpenTriMesh om = toOpenMesh(mesh, &rejected);
+    if (rejected > 0)
+        throw Error("writeMesh: " + path + ": " + std::to_string(rejected) +
+                    " triangles have bad indices or are non-manifold; not written");
+    OpenMesh::IO::Options opt;
+    if (ext == ".ply")
+        opt += OpenMesh::IO::Options::Binary;
+    if (mesh.normals.size() == mesh.vertices.size() && !mesh.normals.empty()) {
+        om.request_vertex_normals();
+        for (const auto vh : om.vertices()) {
+            const auto& n = mesh.normals[static_cast<std::size_t>(vh.idx())];
+            om.set_normal(vh, OpenTriMesh::Normal(n.x, n.y, n.z));
+        }
+        opt += OpenMesh::IO::Options::VertexNormal;
+    }
+    if (!OpenMesh::IO::write_mesh(om, path, opt))
+        throw Error("writeMesh: " + path + ": cannot write (directory missing or not writable?)");
+}
+
+} // namespace lumis

@@ -1,0 +1,71 @@
+#pragma once
+// Planes of the real scene (floors, tables, walls, ceilings) found in a point cloud by RANSAC with
+// a least-squares refit, one after another. A Plane carries a pose like an ARKit/ARCore plane
+// anchor (centre, local X/Y in the plane, Z = normal), its convex polygon and its extent.
+#include "core/geometry/point_cloud.hpp"
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace lumis {
+
+enum class PlaneType {
+    HorizontalUp,   // floor, table top: normal within the tolerance of +Z
+    HorizontalDown, // ceiling, underside: normal within the tolerance of −Z
+    Vertical,       // wall: normal within the tolerance of horizontal
+    Other
+};
+
+struct Plane {
+    glm::dvec3 normal{0.0, 0.0, 1.0}; // unit; faces the sensor (up for a floor seen from above)
+    double offset = 0.0;              // the plane is n·x = offset; signed distance = n·x − offset
+    glm::dvec3 centre{0.0};           // centre of the extent rectangle, on the plane
+    glm::dmat3 orientation{1.0};      // columns: local X (longer extent), local Y, Z = normal
+    glm::dvec2 extent{0.0};           // size along local X and Y, metres
+    std::vector<glm::dvec2> polygon;  // convex hull in local X/Y about the centre, counter-clockwise
+    std::vector<glm::dvec3> polygon_world; // the same vertices in the world
+    PlaneType type = PlaneType::Other;
+    int inliers = 0;
+    double rms_distance = 0.0;        // RMS inlier distance to the plane, metres
+    glm::dvec3 inlier_mean{0.0};      // statistics of the inliers, so planes can be merged
+    glm::dmat3 inlier_covariance{0.0}; // (1/n) Σ (p − mean)(p − mean)ᵀ
+};
+
+struct PlaneDetectionOptions {
+    double distance_threshold = 0.02; // metres: inlier band half-width (≈ 3–4 σ of the noise)
+    int max_planes = 8;
+    int min_inliers = 200;            // a plane needs at least this many points
+    double confidence = 0.999;        // RANSAC stops once a better model is this unlikely
+    int max_iterations = 2000;        // per plane
+    int max_scored_points = 20000;    // hypotheses are scored on a random subset this large (0 = all)
+    bool refit = true;                // least-squares (PCA) refit on the inliers
+    bool reselect_after_refit = true; // pick the inliers again with the refit plane
+    bool keep_largest_cluster = true; // split spatially separate inliers (two tables at one height)
+    double cluster_cell = 0.05;       // metres: smallest grid cell of the connectivity flood fill;
+                                      // it grows to twice the point spacing of sparse surfaces,
+    double cluster_max_cell = 0.15;   // up to this, so scattered outliers do not form one plane
+    double min_density_ratio = 0.05;  // a plane's points per m² of hull, relative to the first
+                                      // (largest) plane's: sparser is a slice through outliers
+    double angle_tolerance_deg = 10.0; // horizontal / vertical classification against Z up
+    std::uint64_t seed = 1;           // deterministic RNG
+};
+
+// Finds up to max_planes planes, largest first. Non-finite points are ignored; empty, tiny,
+// collinear or duplicate inputs give no plane. Throws lumis::Error for invalid options.
+std::vector<Plane> detectPlanes(const PointCloud& cloud, const PlaneDetectionOptions& options = {});
+
+// Classifies a unit normal against Z up.
+PlaneType classifyPlane(const glm::dvec3& normal, double angle_tolerance_deg);
+
+// Builds a Plane from inlier statistics and points on (or near) it: normal = smallest
+// eigenvector of the covariance, oriented along `facing` (flipped when n·facing < 0), hull and
+// extent from the points projected on the plane. Used by detection and by PlaneMap merging.
+Plane planeFromStatistics(const glm::dvec3& mean, const glm::dmat3& covariance, int inliers,
+                          const glm::dvec3& facing, const std::vector<glm::dvec3>& points,
+                          double angle_tolerance_deg);
+
+} // namespace lumis

@@ -1,0 +1,175 @@
+// Scatter: each point adds w·n·(x − p), w and w·n to every sample within the band; a final pass
+// divides. Blocks are visited once per point, so most of the work avoids the hash map.
+#include "core/geometry/signed_distance.hpp"
+
+#include "core/error.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace lumis {
+namespace {
+
+constexpr int kB = SparseSdf::kBlock;
+
+int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int sampleIndex(const glm::ivec3& local) { return (local.z * kB + local.y) * kB + local.x; }
+
+} // namespace
+
+SparseSdf::SparseSdf(double voxel_size) : voxel_(voxel_size)
+{
+    if (!(voxel_size > 0.0) || !std::isfinite(voxel_size))
+        throw Error("signed distance: voxel size must be positive, got " + std::to_string(voxel_size));
+}
+
+std::int64_t SparseSdf::blockKey(const glm::ivec3& b)
+{
+    constexpr std::int64_t mask = (1LL << 21) - 1;
+    return ((static_cast<std::int64_t>(b.x) & mask) << 42) | ((static_cast<std::int64_t>(b.y) & mask) << 21) |
+           (static_cast<std::int64_t>(b.z) & mask);
+}
+
+glm::ivec3 SparseSdf::blockFromKey(std::int64_t key)
+{
+    auto unpack = [](std::int64_t v) {
+        v &= (1LL << 21) - 1;
+        return static_cast<int>(v >= (1LL << 20) ? v - (1LL << 21) : v);
+    };
+    return {unpack(key >> 42), unpack(key >> 21), unpack(key)};
+}
+
+glm::ivec3 SparseSdf::blockOf(const glm::ivec3& ijk)
+{
+    return {floorDiv(ijk.x, kB), floorDiv(ijk.y, kB), floorDiv(ijk.z, kB)};
+}
+
+const SdfSample* SparseSdf::find(const glm::ivec3& ijk) const
+{
+    const glm::ivec3 b = blockOf(ijk);
+    const auto it = blocks_.find(blockKey(b));
+    if (it == blocks_.end())
+        return nullptr;
+    const SdfSample& s = it->second->samples[static_cast<std::size_t>(sampleIndex(ijk - b * kB))];
+    return s.count > 0 ? &s : nullptr;
+}
+
+SparseSdf::Block& SparseSdf::block(const glm::ivec3& block_index)
+{
+    auto& b = blocks_[blockKey(block_index)];
+    if (!b)
+        b = std::make_unique<Block>();
+    return *b;
+}
+
+SdfSample& SparseSdf::at(const glm::ivec3& ijk)
+{
+    const glm::ivec3 b = blockOf(ijk);
+    return block(b).samples[static_cast<std::size_t>(sampleIndex(ijk - b * kB))];
+}
+
+void SparseSdf::set(const glm::ivec3& ijk, float distance, float weight)
+{
+    SdfSample& s = at(ijk);
+    s.distance = distance;
+    s.weight = weight;
+    s.agreement = 1.0f;
+    s.count = std::max(s.count, 1);
+}
+
+std::size_t SparseSdf::sampleCount() const
+{
+    std::size_t n = 0;
+    for (const auto& [key, block] : blocks_)
+        for (const SdfSample& s : block->samples)
+            n += s.count > 0 ? 1 : 0;
+    return n;
+}
+
+SparseSdf buildSignedDistance(const PointCloud& cloud, const SdfOptions& options, SdfReport* report)
+{
+    SparseSdf sdf(options.voxel_size);
+    SdfReport stats;
+    if (!cloud.points.empty() && cloud.normals.size() != cloud.points.size())
+        throw Error("signed distance: the cloud needs one normal per point (" + std::to_string(cloud.points.size()) +
+                    " points, " + std::to_string(cloud.normals.size()) + " normals); run computeNormals first");
+    const double voxel = options.voxel_size;
+    const double radius = std::max(0.5, options.band_voxels) * voxel;
+    const double sigma = std::max(0.1, options.sigma_voxels) * voxel;
+    const double inv2s2 = 1.0 / (2.0 * sigma * sigma);
+    // Sum of n along with w·d: the block sample temporarily holds Σ w·d in `distance` and
+    // Σ w·n in a side array indexed like the blocks.
+    std::unordered_map<std::int64_t, std::vector<glm::vec3>> normal_sums;
+
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+        const glm::dvec3 p = cloud.points[i];
+        const glm::dvec3 n = cloud.normals[i];
+        const double len = glm::length(n);
+        if (!std::isfinite(p.x + p.y + p.z) || !std::isfinite(len) || std::abs(len - 1.0) > 1e-3 ||
+            std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > 5.0e5 * voxel) { // beyond the packed index range
+            ++stats.points_skipped;
+            continue;
+        }
+        ++stats.points_used;
+        const glm::ivec3 lo(glm::ceil((p - radius) / voxel)), hi(glm::floor((p + radius) / voxel));
+        const glm::ivec3 blo = SparseSdf::blockOf(lo), bhi = SparseSdf::blockOf(hi);
+        for (int bz = blo.z; bz <= bhi.z; ++bz)
+            for (int by = blo.y; by <= bhi.y; ++by)
+                for (int bx = blo.x; bx <= bhi.x; ++bx) {
+                    const glm::ivec3 b(bx, by, bz);
+                    const glm::ivec3 from = glm::max(lo, b * kB), to = glm::min(hi, b * kB + (kB - 1));
+                    SparseSdf::Block* block = nullptr;
+                    std::vector<glm::vec3>* nsum = nullptr;
+                    for (int z = from.z; z <= to.z; ++z)
+                        for (int y = from.y; y <= to.y; ++y)
+                            for (int x = from.x; x <= to.x; ++x) {
+                                const glm::dvec3 xp = glm::dvec3(x, y, z) * voxel - p;
+                                const double d2 = glm::dot(xp, xp);
+                                if (d2 > radius * radius)
+                                    continue;
+                                if (!block) {
+                                    block = &sdf.block(b);
+                                    nsum = &normal_sums[SparseSdf::blockKey(b)];
+                                    if (nsum->empty())
+                                        nsum->assign(block->samples.size(), glm::vec3(0.0f));
+                                }
+                                const double w = std::exp(-d2 * inv2s2);
+                                const double d = std::clamp(glm::dot(n, xp), -radius, radius);
+                                const auto idx = static_cast<std::size_t>(sampleIndex(glm::ivec3(x, y, z) - b * kB));
+                                SdfSample& s = block->samples[idx];
+                                s.distance += static_cast<float>(w * d);
+                                s.weight += static_cast<float>(w);
+                                ++s.count;
+                                (*nsum)[idx] += glm::vec3(n * w);
+                            }
+                }
+    }
+    for (const auto& [key, block] : sdf.blocks()) {
+        const std::vector<glm::vec3>& nsum = normal_sums[key];
+        for (std::size_t idx = 0; idx < block->samples.size(); ++idx) {
+            SdfSample& s = block->samples[idx];
+            if (s.count == 0)
+                continue;
+            ++stats.samples;
+            if (s.weight > 0.0f) {
+                s.distance /= s.weight;
+                s.agreement = nsum.empty() ? 1.0f : glm::length(nsum[idx]) / s.weight;
+            }
+            if (s.agreement < 0.5f)
+                ++stats.conflicting;
+            if (s.count < options.min_points) {
+                s.weight = 0.0f;
+                ++stats.untrusted;
+            }
+        }
+    }
+    if (report)
+        *report = stats;
+    return sdf;
+}
+
+} // namespace lumis
