@@ -103,12 +103,12 @@ int main(int argc, char** argv)
         char grid[64];
         std::snprintf(grid, sizeof grid, "%.1f cm (%.1f %%)", 1e2 * voxel, 1e2 * voxel / object_size);
         if (mesh.empty()) {
-            std::printf("| SDF + marching cubes | %s | 0 | (no surface) | | | | | | %.2f | |\n", grid, time_s);
+            std::printf("| SDF + marching tetrahedra | %s | 0 | (no surface) | | | | | | %.2f | |\n", grid, time_s);
             continue;
         }
         t0 = std::chrono::steady_clock::now();
         const lumis::MeshComparison comparison = lumis::compareMeshes(mesh, truth, {100000, 11});
-        row("SDF + marching cubes", grid, mesh.triangles.size(), comparison, time_s, seconds(t0));
+        row("SDF + marching tetrahedra", grid, mesh.triangles.size(), comparison, time_s, seconds(t0));
     }
     return 0;
 }

@@ -5,17 +5,24 @@
 #include "core/error.hpp"
 #include "scene/gltf/gltf_loader.hpp"
 #include "scene/gltf/gltf_mesh_writer.hpp"
+#include "scene/materials/material_definition.hpp"
+#include "scene/materials/material_program.hpp"
+#include "scene/nodes/light_rig.hpp"
 #include "scene/nodes/real_scene_mesh.hpp"
 #include "scene/nodes/shadowed_scene.hpp"
 #include "scene/render/offscreen_renderer.hpp"
 #include "scene/render/pinhole_projection.hpp"
+#include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <osg/ComputeBoundsVisitor>
 #include <osg/Group>
+#include <osg/MatrixTransform>
+#include <osgShadow/ShadowedScene>
 #include <osg/Material>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -154,6 +161,68 @@ TEST(GltfMeshWriter, AWrittenMeshLoadsBackInPlace)
 
     m.triangles.push_back({{0, 1, 9}});
     EXPECT_THROW(lumis::writeMeshGlb(path, m), lumis::Error);
+}
+
+} // namespace
+
+namespace {
+
+// A reconstructed floor as a shadow receiver: the sphere resting on it, lit from 30° off the
+// zenith towards +X, darkens it on the −X side (no ambient: the shadow is black).
+TEST(RealSceneMesh, AReconstructedFloorReceivesTheVirtualObjectsShadow)
+{
+    const auto library = lumis::loadMaterialLibrary(std::string(LUMIS_SOURCE_DIR) + "/materials");
+    const lumis::MaterialDefinition& lambert = library.at("lambert");
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    osg::ref_ptr<osgShadow::ShadowedScene> root = lumis::makeShadowedScene(rig.get(), 1024);
+    rig->getOrCreateStateSet()->addUniform(new osg::Uniform("u_camera_position", osg::Vec3(0, 0, 3)));
+    rig->getOrCreateStateSet()->addUniform(new osg::Uniform("u_linear_output", true));
+
+    osg::ref_ptr<osg::MatrixTransform> sphere = new osg::MatrixTransform(osg::Matrixd::translate(0.0, 0.0, 0.15));
+    sphere->addChild(lumis::loadGltf(kSphere));
+    sphere->setNodeMask(lumis::kCastsShadowMask | lumis::kReceivesShadowMask);
+    sphere->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(lambert, {"SHADOWS"}));
+    lumis::applyParameters(*sphere->getOrCreateStateSet(), lambert, lumis::resolveParameters(lambert, {}, "test"));
+
+    // The floor as reconstruction delivers it: a triangulated grid, not a hand-made quad.
+    lumis::Mesh floor_mesh;
+    const int n = 9;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+            floor_mesh.vertices.push_back({-1.0 + 2.0 * i / (n - 1), -1.0 + 2.0 * j / (n - 1), 0.0});
+    for (int j = 0; j + 1 < n; ++j)
+        for (int i = 0; i + 1 < n; ++i) {
+            const int a = j * n + i;
+            floor_mesh.triangles.push_back({{a, a + 1, a + n + 1}});
+            floor_mesh.triangles.push_back({{a, a + n + 1, a + n}});
+        }
+    osg::ref_ptr<lumis::RealSceneMesh> floor = new lumis::RealSceneMesh(lumis::RealMeshRole::ShadowReceiver);
+    floor->setMesh(floor_mesh);
+    floor->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(lambert, {"SHADOWS"}));
+    lumis::applyParameters(*floor->getOrCreateStateSet(), lambert, lumis::resolveParameters(lambert, {}, "test"));
+    rig->addChild(sphere);
+    rig->addChild(floor);
+    lumis::LightEstimate estimate;
+    estimate.lights = {lumis::test::makeLight(glm::normalize(glm::dvec3(0.5, 0.0, 0.866)), 3.0)};
+    rig->setEstimate(estimate);
+
+    // Straight down from 3 m: x_cam = +X, y_cam = −Y, z_cam = −Z.
+    lumis::PinholeCamera camera;
+    camera.width = 128;
+    camera.height = 96;
+    camera.fx = camera.fy = 200.0;
+    camera.cx = 63.5;
+    camera.cy = 47.5;
+    camera.rotation = glm::transpose(glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, -1)));
+    camera.translation = -(camera.rotation * glm::dvec3(0.0, 0.0, 3.0));
+    const cv::Mat image = render(root.get(), camera);
+    const auto at = [&](double x) { // the floor point (x, 0, 0) in the image
+        return image.at<cv::Vec4f>(48, static_cast<int>(std::lround(200.0 * x / 3.0 + 63.5)))[0];
+    };
+    const float lit = at(0.6), shadow = at(-0.21);
+    EXPECT_GT(lit, 0.1f);
+    EXPECT_LT(shadow, 0.2f * lit) << "the floor behind the sphere must be in its shadow";
+    EXPECT_GT(at(0.3), 0.8f * lit); // the lit side of the sphere's foot is not
 }
 
 } // namespace
