@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/polarization/fresnel.hpp"
 #include "core/sphere/equirect.hpp"
+#include "support/error_text.hpp"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -25,18 +26,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 double deg(double r) { return r * 180.0 / std::numbers::pi; }
 
-template <typename F>
-std::string errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const lumis::Error& e) {
-        return e.what();
-    }
-    return "(no lumis::Error)";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using lumis::test::contains;
+using lumis::test::errorOf;
 
 TEST(Fresnel, NormalIncidence)
 {

@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/image/color.hpp"
 #include "core/polarization/mosaic.hpp"
+#include "support/error_text.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -19,18 +20,8 @@ namespace {
 using lumis::DemosaicMode;
 using lumis::MosaicImages;
 
-template <typename F>
-std::string errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const lumis::Error& e) {
-        return e.what();
-    }
-    return "(no lumis::Error)";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using lumis::test::contains;
+using lumis::test::errorOf;
 
 MosaicImages randomImages(int w, int h, int type, int seed)
 {

@@ -3,6 +3,7 @@
 // the angle convention's exact points and the filter-chain parser's messages.
 #include "core/error.hpp"
 #include "core/polarization/polarizer.hpp"
+#include "support/error_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,18 +21,8 @@ using cplx = std::complex<double>;
 
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
-template <typename F>
-std::string errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const lumis::Error& e) {
-        return e.what();
-    }
-    return "(no lumis::Error)";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using lumis::test::contains;
+using lumis::test::errorOf;
 
 void expectStokesNear(const StokesVector& a, const StokesVector& b, double tol)
 {

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "core/image/color.hpp"
 #include "core/polarization/stokes.hpp"
+#include "support/error_text.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -20,18 +21,8 @@ using lumis::PolarizedCapture;
 
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
-template <typename F>
-std::string errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const lumis::Error& e) {
-        return e.what();
-    }
-    return "(no lumis::Error)";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using lumis::test::contains;
+using lumis::test::errorOf;
 
 // Known polarization per pixel; every channel shares the DoLP and AoLP.
 struct Truth {
