@@ -169,14 +169,14 @@ LightEstimate detectThroughFilterChain(const Panorama& filtered, const FilterCha
     const FilterChainDetection d = adaptToFilterChain(options, chain, filtered.clip_level);
     // In scene units: unpolarized light scaled back by 1 / T (and the clip level and the static
     // threshold with it), so the lights' photometry is the room's.
+    LightDetectionOptions o = d.options;
+    if (o.mode == LightDetectionMode::Thesis)
+        return detectIncidentLights(filtered, o); // the thesis thresholds the filtered 8-bit image itself
     const double scale = 1.0 / d.transmission;
     Panorama scene = filtered;
     scene.rgb = filtered.rgb * scale;
     scene.clip_level = static_cast<float>(filtered.clip_level * scale);
-    LightDetectionOptions o = d.options;
     o.min_radiance = std::max(o.min_radiance, d.static_threshold * scale);
-    if (o.mode == LightDetectionMode::Thesis)
-        scene = filtered; // the thesis thresholds the filtered 8-bit image itself
     return detectIncidentLights(scene, o);
 }
 
