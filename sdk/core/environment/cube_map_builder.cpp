@@ -235,8 +235,9 @@ void CubeMapBuilder::build(const Panorama& pano, int size, CubeMapFormat format,
 void CubeMapBuilder::buildFaces(const Panorama& pano, int size, CubeMapFormat format,
                                 const std::array<bool, kCubeFaces>& faces, CubeMap& cube)
 {
-    if (size < 1)
-        throw Error("cube map size must be at least 1, got " + std::to_string(size));
+    if (size < 1 || size > kMaxCubeFaceSize)
+        throw Error("cube map face size must be 1 to " + std::to_string(kMaxCubeFaceSize) + " pixels, got " +
+                    std::to_string(size));
     if (pano.rgb.empty() || pano.rgb.type() != CV_32FC3 || pano.width() != 2 * pano.height())
         throw Error("cube map needs a 2:1 CV_32FC3 panorama; '" + pano.source + "' is not one");
     if (!pano.rgb.isContinuous())

@@ -13,6 +13,12 @@
 
 namespace lumis {
 
+// Largest face size the builder accepts. A 4096² face samples a 16384×8192 panorama at one texel
+// per pixel, more than the largest panorama lumis reads (kMaxImagePixels, 64 Mpx ≈ 11585×5793),
+// so larger faces only interpolate; memory grows with 6·N² (10.8 GB measured at 8192, about a
+// quarter of that at 4096), which is what the limit bounds.
+inline constexpr int kMaxCubeFaceSize = 4096;
+
 enum class CubeMapFormat {
     Float, // CV_32FC3 linear RGB
     Srgb8, // CV_8UC3 sRGB-encoded, clipped at 1 (for LDR sources and 8-bit textures)
@@ -21,7 +27,8 @@ enum class CubeMapFormat {
 class CubeMapBuilder {
 public:
     // Rebuilds all faces of `cube` (its buffers are reused when size and format are unchanged).
-    // Work is split across OpenCV's thread pool. Throws lumis::Error for size < 1.
+    // Work is split across OpenCV's thread pool. Throws lumis::Error for size < 1 or
+    // size > kMaxCubeFaceSize.
     void build(const Panorama& panorama, int size, CubeMapFormat format, CubeMap& cube);
 
     // The same for the faces marked in `faces` only.
