@@ -8,6 +8,7 @@ pkg_check_modules(V4L2 REQUIRED IMPORTED_TARGET libv4l2)
 
 # The newer capabilities: one folder each, every source in it belongs to the library.
 file(GLOB LUMIS_CORE_LIVE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/capture/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/tracking/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
@@ -24,6 +25,7 @@ add_library(lumis_core
   composite/differential_composite.cpp
   image/panorama.cpp
   image/image_io.cpp
+  image/image_header.cpp
   sphere/equirect_grid.cpp
   sphere/spherical_cap.cpp
   lights/detect_incident_lights.cpp
