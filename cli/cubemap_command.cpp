@@ -2,10 +2,13 @@
 // PNG otherwise) and optionally a horizontal cross to look at (docs/environment.md).
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "outputs.hpp"
+#include "progress.hpp"
 
 #include "core/environment/cube_map_builder.hpp"
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
+#include "core/io/file_io.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -13,15 +16,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace lumis::cli {
 namespace {
 
 constexpr const char* kCubemapUsage =
     "usage: lumis cubemap PANO --size N --out DIR [--cross]\n"
-    "  --size N    face size in pixels (each face is N x N)\n"
+    "  --size N    face size in pixels (each face is N x N), 1 to 4096\n"
     "  --out DIR   folder for px, nx, py, ny, pz, nz (.exr for HDR input, .png otherwise); created if missing\n"
-    "  --cross     also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)\n";
+    "  --cross     also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)\n"
+    "  the files replace the old ones together: a failure leaves the previous set\n";
 
 constexpr std::array<const char*, kCubeFaces> kFaceNames = {"px", "nx", "py", "ny", "pz", "nz"};
 
@@ -52,8 +57,11 @@ int cubemapCommand(std::span<char* const> args)
             std::fputs(kCubemapUsage, stdout);
             return 0;
         } else if (a == "--size") {
-            if (k + 1 >= args.size() || !parseWholeNumber(args[++k], size) || size < 1 || size > 8192)
-                return usageError("cubemap", "--size needs a face size in pixels (1 to 8192)", kCubemapUsage);
+            // kMaxCubeFaceSize bounds the memory: about 2.7 GB at 4096 (6 float faces, the table
+            // and the encoded files), 10.8 GB at 8192.
+            if (k + 1 >= args.size() || !parseWholeNumber(args[++k], size) || size < 1 || size > kMaxCubeFaceSize)
+                return usageError("cubemap", "--size needs a face size in pixels (1 to " + std::to_string(kMaxCubeFaceSize) + ")",
+                                  kCubemapUsage);
         } else if (a == "--out") {
             if (k + 1 >= args.size())
                 return usageError("cubemap", "--out needs a folder", kCubemapUsage);
@@ -75,26 +83,47 @@ int cubemapCommand(std::span<char* const> args)
     if (out.empty())
         return usageError("cubemap", "missing --out", kCubemapUsage);
 
-    const Panorama pano = loadPanorama(path);
+    // The folder is made and checked before any work: a run that cannot write stops here.
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec)
         throw Error("cannot create the output folder '" + out + "': " + ec.message());
+    checkWritableOutput((std::filesystem::path(out) / "px.png").string(), {}, "cube face");
 
+    const Panorama pano = loadPanorama(path);
+    const std::string ext = pano.isLowDynamicRange() ? ".png" : ".exr";
+    const auto fileIn = [&](const std::string& name) { return (std::filesystem::path(out) / name).string(); };
+    std::vector<std::string> files;
+    for (const char* face : kFaceNames)
+        files.push_back(fileIn(face + ext));
+    if (cross) {
+        files.push_back(fileIn("cross" + ext));
+        if (!pano.isLowDynamicRange())
+            files.push_back(fileIn("cross_preview.png"));
+    }
+    OutputPlan plan;
+    plan.addInput(path, "the input panorama");
+    for (const std::string& file : files) {
+        checkWritableOutput(file, {}, "cube face");
+        plan.addOutput(file, "the output '" + std::filesystem::path(file).filename().string() + "'");
+    }
+    plan.checkCollisions();
+
+    TerminalProgress progress("cubemap", true);
     CubeMapBuilder builder;
     CubeMap cube;
-    builder.build(pano, size, CubeMapFormat::Float, cube);
-    const std::string ext = pano.isLowDynamicRange() ? ".png" : ".exr";
+    AtomicFileSet set("cube map");
     for (int f = 0; f < kCubeFaces; ++f) {
-        const std::string file = (std::filesystem::path(out) / (std::string(kFaceNames[static_cast<std::size_t>(f)]) + ext)).string();
-        writeLinearImage(file, cube.faces[static_cast<std::size_t>(f)]);
-        std::printf("%s\n", file.c_str());
+        progress.show("face " + std::to_string(f + 1) + "/" + std::to_string(kCubeFaces));
+        std::array<bool, kCubeFaces> only{};
+        only[static_cast<std::size_t>(f)] = true;
+        builder.buildFaces(pano, size, CubeMapFormat::Float, only, cube);
+        set.add(files[static_cast<std::size_t>(f)], encodeLinearImage(files[static_cast<std::size_t>(f)], cube.faces[static_cast<std::size_t>(f)]));
     }
     if (cross) {
+        progress.show("cross");
         const cv::Mat image = horizontalCross(cube);
-        const std::string file = (std::filesystem::path(out) / ("cross" + ext)).string();
-        writeLinearImage(file, image);
-        std::printf("%s\n", file.c_str());
+        set.add(files[kCubeFaces], encodeLinearImage(files[kCubeFaces], image));
         if (!pano.isLowDynamicRange()) {
             // An 8-bit preview: the HDR cross scaled so that the map's 99th luminance percentile is white.
             cv::Mat luminance;
@@ -102,11 +131,14 @@ int cubemapCommand(std::span<char* const> args)
             cv::Mat sorted = luminance.reshape(1, 1).clone();
             cv::sort(sorted, sorted, cv::SORT_ASCENDING);
             const float white = sorted.at<float>(0, static_cast<int>(0.99 * (sorted.cols - 1)));
-            const std::string preview = (std::filesystem::path(out) / "cross_preview.png").string();
-            writeLinearImage(preview, white > 0.0f ? cv::Mat(image / white) : image);
-            std::printf("%s\n", preview.c_str());
+            set.add(files[kCubeFaces + 1], encodeLinearImage(files[kCubeFaces + 1], white > 0.0f ? cv::Mat(image / white) : image));
         }
     }
+    progress.show("writing");
+    set.commit();
+    progress.done();
+    for (const std::string& file : files)
+        std::printf("%s\n", file.c_str());
     return 0;
 }
 

@@ -2,6 +2,9 @@
 // real-scene geometry of docs/geometry.md from the command line.
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
+#include "outputs.hpp"
+#include "progress.hpp"
 
 #include "core/error.hpp"
 #include "core/geometry/marching_cubes.hpp"
@@ -11,13 +14,19 @@
 #include "core/geometry/plane_detection.hpp"
 #include "core/geometry/point_cloud.hpp"
 #include "core/geometry/signed_distance.hpp"
+#include "core/io/file_io.hpp"
 #ifdef LUMIS_HAVE_SCENE
 #include "scene/gltf/gltf_mesh_writer.hpp"
 #endif
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <chrono>
+#include <filesystem>
+#include <string_view>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -33,7 +42,8 @@ constexpr const char* kPlanesUsage =
     "  --json          print JSON instead of a table\n";
 constexpr const char* kMeshUsage =
     "usage: lumis mesh CLOUD --out MESH [--voxel M]\n"
-    "  --out MESH   the reconstructed surface (.ply, .obj, or .glb with the scene layer)\n"
+    "  a surface from a point cloud: a sparse signed distance field, then marching tetrahedra\n"
+    "  --out MESH   the reconstructed surface (.ply, .obj, or .glb with the scene layer); replaced atomically\n"
     "  --voxel M    grid spacing of the signed distance field, metres (default 0.04)\n";
 constexpr const char* kCompareUsage =
     "usage: lumis compare MESH --truth TRUTH [--samples N] [--json]\n"
@@ -106,9 +116,9 @@ int planesCommand(std::span<char* const> args)
                             {"extent", {p.extent.x, p.extent.y}}, {"inliers", p.inliers}, {"rms_distance", p.rms_distance},
                             {"polygon", polygon}});
         }
-        std::cout << nlohmann::json{{"cloud", path}, {"points", cloud.size()}, {"skipped_nonfinite", report.skipped_nonfinite},
-                                    {"planes", list}, {"time_ms", ms}}
-                         .dump(2)
+        std::cout << dumpFiniteJson({{"cloud", path}, {"points", cloud.size()}, {"skipped_nonfinite", report.skipped_nonfinite},
+                                     {"planes", list}, {"time_ms", ms}},
+                                    2, "lumis planes --json")
                   << '\n';
         return 0;
     }
@@ -153,6 +163,16 @@ int meshCommand(std::span<char* const> args)
         return usageError("mesh", "missing the point cloud", kMeshUsage);
     if (out.empty())
         return usageError("mesh", "missing --out", kMeshUsage);
+#ifdef LUMIS_HAVE_SCENE
+    static constexpr std::array<std::string_view, 3> kMeshExtensions = {".ply", ".obj", ".glb"};
+#else
+    static constexpr std::array<std::string_view, 2> kMeshExtensions = {".ply", ".obj"};
+#endif
+    checkOutputFile(out, kMeshExtensions, "the mesh"); // before any work
+    OutputPlan plan;
+    plan.addInput(path, "the input point cloud");
+    plan.addOutput(out, "--out");
+    plan.checkCollisions();
     PointCloudReport read;
     PointCloud cloud = readPointCloud(path, &read);
     auto t = std::chrono::steady_clock::now();
@@ -168,11 +188,11 @@ int meshCommand(std::span<char* const> args)
     SurfaceReport surface;
     const Mesh mesh = extractSurface(field, {}, &surface);
     const double mc_ms = msSince(t);
-    if (out.size() > 4 && out.compare(out.size() - 4, 4, ".glb") == 0) {
+    std::string ext = std::filesystem::path(out).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".glb") {
 #ifdef LUMIS_HAVE_SCENE
         writeMeshGlb(out, mesh);
-#else
-        throw Error(out + ": .glb needs lumis built with its scene layer; write .ply or .obj");
 #endif
     } else {
         writeMesh(out, mesh);
@@ -217,14 +237,18 @@ int compareCommand(std::span<char* const> args)
     }
     if (path.empty() || truth.empty())
         return usageError("compare", "give the mesh and --truth", kCompareUsage);
+    TerminalProgress progress("compare", !json);
+    if (progress.enabled())
+        options.progress = [&progress](double done) { progress.fraction(done, "distances"); };
     const MeshComparison c = compareMeshes(readMesh(path), readMesh(truth), options);
+    progress.done();
     const DistanceStats& s = c.signed_to_truth;
     if (json) {
-        std::cout << nlohmann::json{{"mesh", path}, {"truth", truth}, {"samples", s.count},
-                                    {"signed_distance", {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"stdev", s.stdev},
-                                                         {"max_abs", s.max_abs}}},
-                                    {"chamfer", c.chamfer}, {"hausdorff", c.hausdorff}}
-                         .dump(2)
+        std::cout << dumpFiniteJson({{"mesh", path}, {"truth", truth}, {"samples", s.count},
+                                     {"signed_distance", {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"stdev", s.stdev},
+                                                          {"max_abs", s.max_abs}}},
+                                     {"chamfer", c.chamfer}, {"hausdorff", c.hausdorff}},
+                                    2, "lumis compare --json")
                   << '\n';
         return 0;
     }

@@ -1,6 +1,7 @@
 // `lumis lights PANO`: prints the detected lights as a table or as JSON (docs/lights.md).
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "sh_json.hpp"
 
 #include "core/error.hpp"
@@ -260,7 +261,7 @@ int lightsCommand(std::span<char* const> args)
     if (polarized)
         rejectFalseLights(est, stokes, false_light);
     if (json)
-        std::cout << toJson(pano, est, load_ms).dump(2) << '\n';
+        std::cout << dumpFiniteJson(toJson(pano, est, load_ms), 2, "lumis lights --json") << '\n';
     else
         printTable(pano, est, load_ms);
     return 0;

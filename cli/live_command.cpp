@@ -3,11 +3,14 @@
 // prints the stage table to stderr at the end, so stdout stays parseable.
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
+#include "outputs.hpp"
 #include "sh_json.hpp"
 #include "core/capture/frame_source.hpp"
 #include "core/capture/v4l2_source.hpp"
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
+#include "core/io/file_io.hpp"
 #include "core/pipeline/frame_pipeline.hpp"
 #ifdef LUMIS_HAVE_SCENE
 #include "scene/live/live_ar_scene.hpp"
@@ -44,17 +47,40 @@ constexpr const char* kLiveUsage =
     "  --frames N            stop after N frames (default: until the stream ends)\n"
     "  --size WxH            device capture size; --rate HZ device rate\n"
     "  --render-out DIR      with --scene: write each frame's composite as DIR/frame_NNNNN.png\n"
-    "  --render-size WxH     composite size (default: the scene camera's)\n"
+    "                        (each replaced atomically; never over an input)\n"
+    "  --render-size WxH     composite size (default: the scene camera's), each side 16 to 8192, at most 32 Mpx\n"
     "  --stats               print the stage table (runs, skips, mean, p95) to stderr at the end\n"
     "  --quiet               no per-frame JSON lines\n";
 
 int usage(const std::string& message) { return usageError("live", message, kLiveUsage); }
 
+// Capture and composite sizes; the composite limit is the scene layer's camera limit.
+constexpr int kMaxLiveSide = 8192;
+constexpr long long kMaxLivePixels = 32ll << 20;
+#ifdef LUMIS_HAVE_SCENE
+static_assert(kMaxLiveSide == kMaxArCameraSide && kMaxLivePixels == kMaxArCameraPixels, "keep --render-size at the scene's camera limit");
+#endif
+
 bool parseSize(const std::string& v, int& w, int& h)
 {
     const auto x = v.find('x');
     return x != std::string::npos && parseWholeNumber(v.substr(0, x), w) && parseWholeNumber(v.substr(x + 1), h) && w >= 16 &&
-           h >= 16 && w <= 16384 && h <= 16384;
+           h >= 16 && w <= kMaxLiveSide && h <= kMaxLiveSide && static_cast<long long>(w) * h <= kMaxLivePixels;
+}
+
+// The folder an image-sequence location reads from (a folder, or a pattern's folder), else "".
+std::string sequenceFolder(const std::string& location)
+{
+    std::error_code ec;
+    if (location.empty())
+        return {};
+    if (std::filesystem::is_directory(location, ec))
+        return location;
+    if (location.find('%') != std::string::npos) {
+        const std::string parent = std::filesystem::path(location).parent_path().string();
+        return parent.empty() ? "." : parent;
+    }
+    return {};
 }
 
 bool stageFromName(const std::string& name, Stage& stage)
@@ -121,6 +147,8 @@ nlohmann::json frameJson(const FrameOutputs& out)
             timings[toString(static_cast<Stage>(s))] = out.stage_ms[s];
     nlohmann::json j = {{"frame", out.frame_index},
                         {"timestamp_s", out.timestamp_s},
+                        {"estimate_state", toString(out.lights.state)},
+                        {"estimate_timestamp_s", out.lights.timestamp_s},
                         {"lights_updated", out.lights_updated},
                         {"lights", lights},
                         {"cube_faces_rebuilt", out.cube_faces_rebuilt},
@@ -246,7 +274,8 @@ int liveCommand(std::span<char* const> args)
             max_frames = n;
         } else if (a == "--size") {
             if (!value(v) || !parseSize(v, device_options.width, device_options.height))
-                return usage("--size needs WxH");
+                return usage("--size needs WxH, each side 16 to " + std::to_string(kMaxLiveSide) + " and at most " +
+                             std::to_string(kMaxLivePixels) + " pixels");
         } else if (a == "--rate") {
             if (!value(v) || !parseNumber(v, device_options.rate_hz) || !(device_options.rate_hz > 0.0))
                 return usage("--rate needs a positive frame rate");
@@ -255,7 +284,8 @@ int liveCommand(std::span<char* const> args)
                 return usage("--render-out needs a folder");
         } else if (a == "--render-size") {
             if (!value(v) || !parseSize(v, render_w, render_h))
-                return usage("--render-size needs WxH");
+                return usage("--render-size needs WxH, each side 16 to " + std::to_string(kMaxLiveSide) + " and at most " +
+                             std::to_string(kMaxLivePixels) + " pixels");
         } else if (a == "--stats") {
             stats = true;
         } else if (a == "--quiet") {
@@ -278,6 +308,7 @@ int liveCommand(std::span<char* const> args)
     const bool tracked = !ar_location.empty() && options.ar_intrinsics.has_value();
 
     PipelineDemand demand;
+    std::string scene_frame, scene_panorama; // inputs the scene names
 #ifdef LUMIS_HAVE_SCENE
     std::unique_ptr<LiveArScene> scene;
     cv::Mat still_ar_frame;
@@ -286,6 +317,8 @@ int liveCommand(std::span<char* const> args)
 #ifdef LUMIS_HAVE_SCENE
         const char* materials = std::getenv("LUMIS_MATERIALS");
         const ArScene description = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
+        scene_frame = description.frame;
+        scene_panorama = description.panorama;
         scene = std::make_unique<LiveArScene>(description, render_w, render_h);
         demand = scene->demand(tracked);
         if (ar_location.empty())
@@ -302,8 +335,26 @@ int liveCommand(std::span<char* const> args)
         return usage("computing the camera pose needs --ar-device or --ar-video");
     if (demand.camera_pose && !options.ar_intrinsics)
         return usage("computing the camera pose needs --intrinsics");
-    if (!render_out.empty())
-        std::filesystem::create_directories(render_out);
+    // What --render-out writes is checked before the first frame: a folder that can hold the
+    // frames, and one that is not where an input image sequence is read from.
+    OutputPlan inputs;
+    if (!render_out.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(render_out, ec);
+        if (ec)
+            throw Error("cannot create the --render-out folder '" + render_out + "': " + ec.message());
+        checkWritableOutput((std::filesystem::path(render_out) / "frame_00000.png").string(), {}, "--render-out frame");
+        for (const std::string& location : {pano_location, ar_location}) {
+            const std::string folder = sequenceFolder(location);
+            if (!folder.empty() && sameFile(folder, render_out))
+                throw UsageError("--render-out '" + render_out + "' is the folder of the input image sequence '" + location +
+                                 "': its frames could replace the input's; choose another folder");
+        }
+        for (const std::string& input : {pano_location, ar_location, calibration, intrinsics, scene_path})
+            inputs.addInput(input, "the input");
+        inputs.addInput(scene_frame, "the scene's camera frame");
+        inputs.addInput(scene_panorama, "the scene's panorama");
+    }
 
     FramePipeline pipeline(options);
     Stream pano, ar;
@@ -334,7 +385,7 @@ int liveCommand(std::span<char* const> args)
         }
         const FrameOutputs& out = pipeline.process(have_pano ? &pano.frame : nullptr, have_ar ? &ar.frame : nullptr, demand);
         if (!quiet)
-            std::printf("%s\n", frameJson(out).dump().c_str());
+            std::printf("%s\n", dumpFiniteJson(frameJson(out), -1, "lumis live frame " + std::to_string(out.frame_index)).c_str());
 #ifdef LUMIS_HAVE_SCENE
         if (scene) {
             scene->apply(out);
@@ -344,7 +395,11 @@ int liveCommand(std::span<char* const> args)
                     const ArFrame composite = scene->render(camera);
                     char name[32];
                     std::snprintf(name, sizeof name, "frame_%05lld.png", out.frame_index);
-                    writeLinearImage((std::filesystem::path(render_out) / name).string(), composite.composite);
+                    const std::string file = (std::filesystem::path(render_out) / name).string();
+                    OutputPlan frame_plan = inputs;
+                    frame_plan.addOutput(file, "the frame");
+                    frame_plan.checkCollisions();
+                    writeLinearImage(file, composite.composite);
                 }
             }
         }

@@ -2,10 +2,13 @@
 // display) and writes the composite and, next to it, the light estimate it used (docs/rendering.md).
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
+#include "outputs.hpp"
 #include "sh_json.hpp"
 
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
+#include "core/io/file_io.hpp"
 #include "scene/ar/ar_scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -13,8 +16,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <array>
 #include <string>
+#include <string_view>
 
 namespace lumis::cli {
 namespace {
@@ -22,8 +26,28 @@ namespace {
 constexpr const char* kRenderUsage =
     "usage: lumis render SCENE.json --out FRAME.png [--size WxH]\n"
     "  --out FILE    the AR frame (.png sRGB, or .exr linear); FILE's name with .json gets the light estimate\n"
-    "  --size WxH    render at this size (default: the scene camera's)\n"
-    "  materials are read from $LUMIS_MATERIALS, or the SDK's materials/ folder\n";
+    "  --size WxH    render at this size (default: the scene camera's); each side 16 to 8192, at most 32 Mpx\n"
+    "  materials are read from $LUMIS_MATERIALS, or the SDK's materials/ folder\n"
+    "  both files replace their old versions together, and never an input (exit 2 if they would)\n";
+
+constexpr std::array<std::string_view, 4> kImageExtensions = {".png", ".exr", ".jpg", ".hdr"};
+
+// Every file the render reads: none may be replaced by what it writes.
+void addSceneInputs(OutputPlan& plan, const ArScene& scene)
+{
+    plan.addInput(scene.file, "the input scene");
+    plan.addInput(scene.frame, "the scene's camera frame");
+    plan.addInput(scene.panorama, "the scene's panorama");
+    for (const SceneObject& object : scene.objects)
+        plan.addInput(object.model, "the model of " + object.json_path);
+    // The material library (definitions and shaders), bounded in case it names a huge folder.
+    std::error_code ec;
+    std::size_t seen = 0;
+    for (auto it = std::filesystem::recursive_directory_iterator(scene.materials, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator() && seen < 10000; it.increment(ec), ++seen)
+        if (it->is_regular_file(ec))
+            plan.addInput(it->path().string(), "the material file");
+}
 
 } // namespace
 
@@ -43,9 +67,14 @@ int renderCommand(std::span<char* const> args)
         } else if (a == "--size") {
             const std::string v = k + 1 < args.size() ? args[++k] : "";
             const auto x = v.find('x');
-            if (x == std::string::npos || !parseWholeNumber(v.substr(0, x), width) ||
-                !parseWholeNumber(v.substr(x + 1), height) || width < 16 || height < 16 || width > 8192 || height > 8192)
-                return usageError("render", "--size needs WxH (16 to 8192), got '" + v + "'", kRenderUsage);
+            // The scene layer's camera limits (ar_scene.hpp): a larger frame would take gigabytes.
+            if (x == std::string::npos || !parseWholeNumber(v.substr(0, x), width) || !parseWholeNumber(v.substr(x + 1), height) ||
+                width < 16 || height < 16 || width > kMaxArCameraSide || height > kMaxArCameraSide ||
+                static_cast<long long>(width) * height > kMaxArCameraPixels)
+                return usageError("render",
+                                  "--size needs WxH, each side 16 to " + std::to_string(kMaxArCameraSide) + " and at most " +
+                                      std::to_string(kMaxArCameraPixels) + " pixels, got '" + v + "'",
+                                  kRenderUsage);
         } else if (!a.empty() && a[0] == '-') {
             return usageError("render", "unknown option '" + a + "'", kRenderUsage);
         } else if (scene_path.empty()) {
@@ -59,12 +88,29 @@ int renderCommand(std::span<char* const> args)
     if (out.empty())
         return usageError("render", "missing --out", kRenderUsage);
 
+    // The outputs are checked before any work: a run that cannot write them stops here.
+    const std::string estimate_file = std::filesystem::path(out).replace_extension(".json").string();
+    checkOutputFile(out, kImageExtensions, "the AR frame");
+    checkWritableOutput(estimate_file, {}, "the light estimate");
+    (void)regularFileSize(scene_path, "scene file"); // a folder or a device gets a clear message, not a stream error
+    {
+        OutputPlan early; // the scene file itself, before it is even parsed
+        early.addInput(scene_path, "the input scene");
+        early.addOutput(out, "--out");
+        early.addOutput(estimate_file, "the light estimate");
+        early.checkCollisions();
+    }
+
     const char* materials = std::getenv("LUMIS_MATERIALS");
     const ArScene scene = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
-    const ArRenderResult result = renderArScene(scene, width, height);
-    writeLinearImage(out, result.composite);
+    OutputPlan plan;
+    addSceneInputs(plan, scene);
+    plan.addOutput(out, "--out");
+    plan.addOutput(estimate_file, "the light estimate");
+    plan.checkCollisions();
 
-    const std::string estimate_file = std::filesystem::path(out).replace_extension(".json").string();
+    const ArRenderResult result = renderArScene(scene, width, height);
+
     nlohmann::json lights = nlohmann::json::array();
     for (const Light& l : result.estimate.lights)
         lights.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}},
@@ -81,7 +127,11 @@ int renderCommand(std::span<char* const> args)
         {"timing_ms", {{"estimate", t.estimate_ms}, {"environment", t.environment_ms}, {"upload", t.upload_ms},
                        {"draw", t.draw_ms}, {"readback", t.readback_ms}, {"composite", t.composite_ms}}},
     };
-    std::ofstream(estimate_file) << report.dump(2) << '\n';
+    // The frame and its estimate replace the old pair together (or not at all).
+    AtomicFileSet files("render output");
+    files.add(out, encodeLinearImage(out, result.composite));
+    files.add(estimate_file, dumpFiniteJson(report, 2, "the light estimate of " + scene_path) + "\n");
+    files.commit();
     std::printf("%s (%dx%d), %zu light(s); estimate %.1f ms, environment %.1f ms, draw %.1f ms, composite %.1f ms\n%s\n",
                 out.c_str(), result.composite.cols, result.composite.rows, result.estimate.lights.size(), t.estimate_ms,
                 t.environment_ms, t.draw_ms, t.composite_ms, estimate_file.c_str());

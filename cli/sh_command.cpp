@@ -2,6 +2,7 @@
 // the whole map (docs/conventions.md gives the basis and order).
 #include "cli_args.hpp"
 #include "command.hpp"
+#include "json_output.hpp"
 #include "sh_json.hpp"
 
 #include "core/environment/spherical_harmonics.hpp"
@@ -56,7 +57,7 @@ int shCommand(std::span<char* const> args)
     long long nonfinite = 0;
     const SphericalHarmonics sh = projectToSh(pano.rgb, options, &nonfinite);
     if (json) {
-        std::cout << nlohmann::json{{"sh", shToJson(sh)}, {"nonfinite_pixels", nonfinite}}.dump(2) << '\n';
+        std::cout << dumpFiniteJson({{"sh", shToJson(sh)}, {"nonfinite_pixels", nonfinite}}, 2, "lumis sh --json") << '\n';
         return 0;
     }
     std::printf("%s: %dx%d, radiance SH coefficients (linear RGB)\n", pano.source.c_str(), pano.width(), pano.height());

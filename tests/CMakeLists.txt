@@ -39,6 +39,11 @@ target_link_libraries(geometry_fixture PRIVATE lumis::core lumis_warnings)
 add_test(NAME cli.geometry COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:geometry_fixture>
          -DDATA=${LUMIS_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_geometry -DSCENE=${LUMIS_BUILD_SCENE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_geometry_cli.cmake)
 set_tests_properties(cli.geometry PROPERTIES TIMEOUT 600)
+# What every command writes: atomic, checked, never over an input (tests/cli/check_outputs_cli.cmake).
+add_test(NAME cli.outputs COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:geometry_fixture>
+         -DDATA=${LUMIS_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs -DSCENE=${LUMIS_LIVE_SCENE}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_outputs_cli.cmake)
+set_tests_properties(cli.outputs PROPERTIES TIMEOUT 600)
 
 # Documentation snippets are compiled and run.
 add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)

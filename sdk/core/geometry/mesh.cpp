@@ -3,12 +3,14 @@
 
 #include "core/error.hpp"
 #include "core/geometry/openmesh_bridge.hpp"
+#include "core/io/file_io.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace lumis {
 namespace {
@@ -69,8 +71,11 @@ void writeMesh(const std::string& path, const Mesh& mesh)
         }
         opt += OpenMesh::IO::Options::VertexNormal;
     }
-    if (!OpenMesh::IO::write_mesh(om, path, opt))
-        throw Error("writeMesh: " + path + ": cannot write (directory missing or not writable?)");
+    // Into memory first, then atomically: a full disk or a killed process never leaves half a mesh.
+    std::ostringstream bytes(std::ios::out | std::ios::binary);
+    if (!OpenMesh::IO::write_mesh(om, bytes, ext.substr(1), opt) || !bytes)
+        throw Error("writeMesh: " + path + ": OpenMesh could not encode the mesh as " + ext.substr(1));
+    writeFileAtomically(path, bytes.view());
 }
 
 } // namespace lumis

@@ -375,13 +375,26 @@ MeshComparison compareMeshes(const Mesh& reconstruction, const Mesh& truth, cons
     const std::vector<glm::dvec3> recon_points = points(reconstruction, options.seed);
     const std::vector<glm::dvec3> truth_points = points(truth, options.seed + 1);
     MeshComparison out;
-    const std::vector<double> signed_d = signedDistances(recon_points, to_truth);
+    const double total = static_cast<double>(recon_points.size() + truth_points.size()) + 1.0;
+    const auto report = [&](std::size_t done) {
+        if (options.progress && done % 4096 == 0)
+            options.progress(static_cast<double>(done) / total);
+    };
+    std::vector<double> signed_d(recon_points.size());
+    for (std::size_t i = 0; i < recon_points.size(); ++i) {
+        report(i);
+        signed_d[i] = to_truth.closest(recon_points[i]).signed_distance;
+    }
     out.signed_to_truth = summarize(signed_d);
     out.recon_to_truth_mean = out.signed_to_truth.mean_abs;
     out.recon_to_truth_max = out.signed_to_truth.max_abs;
     std::vector<double> back(truth_points.size());
-    for (std::size_t i = 0; i < truth_points.size(); ++i)
+    for (std::size_t i = 0; i < truth_points.size(); ++i) {
+        report(recon_points.size() + i);
         back[i] = to_recon.closest(truth_points[i]).distance;
+    }
+    if (options.progress)
+        options.progress(1.0);
     const DistanceStats back_stats = summarize(back);
     out.truth_to_recon_mean = back_stats.mean_abs;
     out.truth_to_recon_max = back_stats.max_abs;

@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,8 @@ PointCloud samplePointsOnMesh(const Mesh& mesh, std::size_t count, std::uint64_t
 struct MeshCompareOptions {
     std::size_t samples = 100000; // points sampled on each mesh; 0: use the vertices instead
     std::uint64_t seed = 1;
+    // Called now and then with the fraction done (0 to 1), on the calling thread; empty: none.
+    std::function<void(double)> progress;
 };
 
 struct MeshComparison {

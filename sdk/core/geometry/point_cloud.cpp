@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/image/color.hpp"
+#include "core/io/file_io.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -434,10 +435,7 @@ void writePointCloud(const std::string& path, const PointCloud& cloud)
     } else {
         throw Error(path + ": unknown point cloud extension (write .ply or .xyz)");
     }
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(path + ": cannot open for writing");
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f) throw Error(path + ": write failed");
+    writeFileAtomically(path, out); // a failure leaves the old file, never half a cloud
 }
 
 PointCloud pointsFromDepth(const cv::Mat& depth, const PinholeCamera& camera, int stride, PointCloudReport* report)

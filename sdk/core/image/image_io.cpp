@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/image/color.hpp"
+#include "core/io/file_io.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -125,12 +126,14 @@ Panorama loadPanorama(const std::string& path)
     return makePanorama(std::move(img.rgb), path, clip);
 }
 
-void writeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16)
+std::string encodeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16)
 {
     if (rgb.empty() || rgb.type() != CV_32FC3)
         throw Error("cannot write image '" + path + "': expected a non-empty CV_32FC3 image");
     enableOpenExr();
     const std::string ext = lowerExtension(path);
+    if (!isFloatFormat(ext) && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+        throw Error("cannot write image '" + path + "': unknown image extension '" + ext + "' (use .png, .jpg, .exr or .hdr)");
     cv::Mat bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
 
@@ -155,14 +158,23 @@ void writeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16)
             }
         }
     }
+    // In memory, so the file itself is replaced atomically. OpenCV 4.6 has no in-memory EXR/HDR
+    // encoder: imencode goes through a temporary file of its own (OPENCV_TEMP_PATH or /tmp).
+    std::vector<uchar> bytes;
     bool ok = false;
     try {
-        ok = cv::imwrite(path, out);
+        ok = cv::imencode(ext, out, bytes);
     } catch (const cv::Exception& e) {
-        throw Error("cannot write image '" + path + "': " + e.what());
+        throw Error("cannot write image '" + path + "': encoding failed: " + e.what());
     }
-    if (!ok)
-        throw Error("cannot write image '" + path + "': unknown format or the folder is not writable");
+    if (!ok || bytes.empty())
+        throw Error("cannot write image '" + path + "': encoding as " + ext + " failed");
+    return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
+void writeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16)
+{
+    writeFileAtomically(path, encodeLinearImage(path, rgb, png16));
 }
 
 } // namespace lumis

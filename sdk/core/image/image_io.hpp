@@ -21,6 +21,10 @@ Panorama loadPanorama(const std::string& path);
 
 // Writes linear float RGB: EXR/HDR keep floats; PNG/JPEG are sRGB-encoded, clipped, 8-bit
 // (PNG 16-bit when `png16` is set).
+// The file is replaced atomically (core/io/file_io.hpp): a failure leaves the old one.
 void writeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16 = false);
+// The bytes writeLinearImage would write, format chosen by `path`'s extension (.png, .jpg, .exr,
+// .hdr); for writing several images as one set (AtomicFileSet).
+std::string encodeLinearImage(const std::string& path, const cv::Mat& rgb, bool png16 = false);
 
 } // namespace lumis

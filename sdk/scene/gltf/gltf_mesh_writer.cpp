@@ -1,14 +1,16 @@
 #include "scene/gltf/gltf_mesh_writer.hpp"
 
 #include "core/error.hpp"
+#include "core/io/file_io.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace lumis {
@@ -30,7 +32,13 @@ void appendBytes(std::vector<std::uint8_t>& bin, const void* data, std::size_t s
         bin.push_back(0);
 }
 
-void writeU32(std::ofstream& out, std::uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); }
+// glTF is little endian, as is every target lumis builds for.
+void appendU32(std::string& out, std::uint32_t v)
+{
+    char bytes[4];
+    std::memcpy(bytes, &v, 4);
+    out.append(bytes, 4);
+}
 
 } // namespace
 
@@ -50,6 +58,9 @@ void writeMeshGlb(const std::string& path, const Mesh& mesh)
     float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
     float hi[3] = {-lo[0], -lo[1], -lo[2]};
     for (const glm::dvec3& v : mesh.vertices) {
+        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || std::abs(v.x) > std::numeric_limits<float>::max() ||
+            std::abs(v.y) > std::numeric_limits<float>::max() || std::abs(v.z) > std::numeric_limits<float>::max())
+            throw Error(path + ": a vertex is NaN, infinite or beyond float range; not written");
         appendYUp(positions, v);
         for (int c = 0; c < 3; ++c) {
             lo[c] = std::min(lo[c], positions[positions.size() - 3 + static_cast<std::size_t>(c)]);
@@ -100,23 +111,24 @@ void writeMeshGlb(const std::string& path, const Mesh& mesh)
     while (text.size() % 4 != 0)
         text.push_back(' ');
 
-    std::ofstream out(path, std::ios::binary);
-    if (!out)
-        throw Error("cannot write '" + path + "'");
-    const auto total = static_cast<std::uint32_t>(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size()));
-    writeU32(out, 0x46546C67u); // "glTF"
-    writeU32(out, 2);
-    writeU32(out, total);
-    writeU32(out, static_cast<std::uint32_t>(text.size()));
-    writeU32(out, 0x4E4F534Au); // "JSON"
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    // The GLB header's total length is 32 bits: refuse what it cannot describe.
+    const std::uint64_t total64 = 12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin.size());
+    if (total64 > std::numeric_limits<std::uint32_t>::max())
+        throw Error(path + ": the mesh needs " + std::to_string(total64) + " bytes, more than a .glb can hold (4 GiB)");
+    std::string out;
+    out.reserve(static_cast<std::size_t>(total64));
+    appendU32(out, 0x46546C67u); // "glTF"
+    appendU32(out, 2);
+    appendU32(out, static_cast<std::uint32_t>(total64));
+    appendU32(out, static_cast<std::uint32_t>(text.size()));
+    appendU32(out, 0x4E4F534Au); // "JSON"
+    out += text;
     if (!bin.empty()) {
-        writeU32(out, static_cast<std::uint32_t>(bin.size()));
-        writeU32(out, 0x004E4942u); // "BIN\0"
-        out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+        appendU32(out, static_cast<std::uint32_t>(bin.size()));
+        appendU32(out, 0x004E4942u); // "BIN\0"
+        out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
     }
-    if (!out)
-        throw Error("'" + path + "': writing failed (disk full?)");
+    writeFileAtomically(path, out); // a failure leaves the old file
 }
 
 } // namespace lumis
