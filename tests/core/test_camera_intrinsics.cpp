@@ -131,7 +131,7 @@ TEST(CameraIntrinsics, EveryBadFileIsALumisErrorNamingTheFileAndKey)
         std::vector<std::string> needles;
     };
     const std::vector<Case> cases = {
-        {"garbage.yml", "%YAML:1.0\ncamera_matrix: [ 1, 2\n", {"not a valid"}},
+        {"garbage.yml", "%YAML:1.0\ncamera_matrix: [ 1, 2\n", {"not a readable"}},
         {"no_k.yml", head + dist, {"camera_matrix"}},
         {"k_2x3.yml", head + "camera_matrix: !!opencv-matrix\n  rows: 2\n  cols: 3\n  dt: d\n  data: [1,0,0,0,1,0]\n",
          {"camera_matrix", "2x3", "3x3"}},
@@ -158,8 +158,8 @@ TEST(CameraIntrinsics, EveryBadFileIsALumisErrorNamingTheFileAndKey)
         SCOPED_TRACE(c.name);
         expectReadError(dir.file(c.name), c.needles);
     }
-    expectReadError(dir.file("missing.yml"), {"no such calibration file"});
-    expectReadError(dir.path().string(), {"no such calibration file"}); // a directory
+    expectReadError(dir.file("missing.yml"), {"calibration file", "no such file"});
+    expectReadError(dir.path().string(), {"calibration file", "directory"});
 
     EXPECT_THROW(lumis::writeCameraIntrinsics(dir.file("c.txt"), testIntrinsics()), lumis::Error);
     EXPECT_THROW(lumis::writeCameraIntrinsics(dir.file("no/such/dir/c.yml"), testIntrinsics()), lumis::Error);

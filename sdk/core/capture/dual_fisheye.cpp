@@ -1,6 +1,7 @@
 #include "core/capture/dual_fisheye.hpp"
 
 #include "core/error.hpp"
+#include "core/tracking/calibration_file.hpp"
 #include "core/sphere/equirect.hpp"
 
 #include <glm/geometric.hpp>
@@ -223,17 +224,8 @@ void validate(const DualFisheyeCalibration& c, const std::string& source)
 
 DualFisheyeCalibration readDualFisheyeCalibration(const std::string& path)
 {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error("cannot open the dual-fisheye calibration file '" + path + "': no such file");
     cv::FileStorage fs;
-    try {
-        fs.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": not a readable YAML/JSON/XML calibration file (" + e.msg + ")");
-    }
-    if (!fs.isOpened())
-        throw Error("cannot open the dual-fisheye calibration file '" + path + "'");
+    openCalibrationFile(path, "dual-fisheye calibration file", fs); // bounded size and nesting
 
     const cv::FileNode root = fs.root();
     const cv::FileNode projection = root["projection"];

@@ -1,7 +1,9 @@
 #include "core/capture/file_sources.hpp"
 
 #include "core/error.hpp"
+#include "core/image/image_header.hpp"
 #include "core/image/image_io.hpp"
+#include "core/io/file_io.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,6 +13,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 namespace lumis {
 namespace {
@@ -28,33 +31,63 @@ bool isHdrFile(const std::string& path)
     return ext == ".exr" || ext == ".hdr" || ext == ".pic";
 }
 
-std::string formatPattern(const std::string& pattern, int index)
-{
-    std::vector<char> buffer(pattern.size() + 32);
-    // The pattern comes from the user but is checked to hold exactly one integer conversion.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-    std::snprintf(buffer.data(), buffer.size(), pattern.c_str(), index);
-#pragma GCC diagnostic pop
-    return buffer.data();
-}
+// A validated sequence pattern: the text around its one conversion and the conversion's width.
+struct SequencePattern {
+    std::string before, after;
+    int width = 0;     // minimum digits (0: none)
+    bool zero = false; // "%0Nd": padded with zeros, else with spaces
+};
 
-// Exactly one %d / %0Nd conversion and no other '%' (a user pattern goes into snprintf).
-bool isIntegerPattern(const std::string& pattern)
+// Exactly one %d, %Nd or %0Nd conversion with N ≤ kMaxSequencePatternWidth and no other '%'
+// ("%%" is a literal percent sign). Formatted by hand, never through printf.
+std::optional<SequencePattern> parsePattern(const std::string& pattern)
 {
+    SequencePattern parsed;
     int conversions = 0;
+    std::string* text = &parsed.before;
     for (std::size_t i = 0; i < pattern.size(); ++i) {
-        if (pattern[i] != '%')
+        if (pattern[i] != '%') {
+            *text += pattern[i];
             continue;
+        }
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            *text += '%';
+            ++i;
+            continue;
+        }
         std::size_t j = i + 1;
-        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])))
+        parsed.zero = j < pattern.size() && pattern[j] == '0';
+        std::size_t digits = 0;
+        int width = 0;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) {
+            if (++digits > 2)
+                return std::nullopt;
+            width = 10 * width + (pattern[j] - '0');
             ++j;
-        if (j >= pattern.size() || pattern[j] != 'd')
-            return false;
-        ++conversions;
+        }
+        if (j >= pattern.size() || pattern[j] != 'd' || width > kMaxSequencePatternWidth || ++conversions > 1)
+            return std::nullopt;
+        parsed.width = width;
+        text = &parsed.after;
         i = j;
     }
-    return conversions == 1;
+    if (conversions != 1)
+        return std::nullopt;
+    return parsed;
+}
+
+std::string formatPattern(const SequencePattern& p, long long index)
+{
+    std::string number = std::to_string(index);
+    if (number.size() < static_cast<std::size_t>(p.width))
+        number.insert(0, static_cast<std::size_t>(p.width) - number.size(), p.zero ? '0' : ' ');
+    return p.before + number + p.after;
+}
+
+[[noreturn]] void tooManyFrames(const std::string& location)
+{
+    throw Error(location + ": more than " + std::to_string(kMaxSequenceFrames) +
+                " images in the sequence (kMaxSequenceFrames); split it");
 }
 
 std::vector<std::string> listSequence(const std::string& location)
@@ -63,19 +96,28 @@ std::vector<std::string> listSequence(const std::string& location)
     namespace fs = std::filesystem;
     std::error_code ec;
     if (fs::is_directory(location, ec)) {
-        for (const auto& entry : fs::directory_iterator(location, ec))
-            if (entry.is_regular_file() && isImageFile(entry.path().string()))
+        for (const auto& entry : fs::directory_iterator(location, ec)) {
+            if (entry.is_regular_file() && isImageFile(entry.path().string())) {
+                if (files.size() >= kMaxSequenceFrames)
+                    tooManyFrames(location);
                 files.push_back(entry.path().string());
+            }
+        }
         std::sort(files.begin(), files.end());
         return files;
     }
-    if (!isIntegerPattern(location))
-        throw Error(location + ": an image sequence is a directory or a pattern with one %d (e.g. frames/%04d.exr)");
-    int first = fs::exists(formatPattern(location, 0), ec) ? 0 : 1;
-    for (int i = first;; ++i) {
-        std::string name = formatPattern(location, i);
+    const std::optional<SequencePattern> pattern = parsePattern(location);
+    if (!pattern)
+        throw Error(location + ": an image sequence is a directory or a pattern with one %d, %Nd or %0Nd (N <= " +
+                    std::to_string(kMaxSequencePatternWidth) + ", e.g. frames/%04d.exr) and no other %");
+    // Indices are consecutive from 0 or 1; the first missing one ends the sequence.
+    const long long first = fs::exists(formatPattern(*pattern, 0), ec) ? 0 : 1;
+    for (long long i = first;; ++i) {
+        std::string name = formatPattern(*pattern, i);
         if (!fs::exists(name, ec))
             break;
+        if (files.size() >= kMaxSequenceFrames)
+            tooManyFrames(location);
         files.push_back(std::move(name));
     }
     return files;
@@ -98,7 +140,16 @@ Frame readImageFrame(const std::string& path)
         frame.data = image.rgb;
         frame.format = PixelFormat::RgbFloat;
     } else {
-        cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+        // The header's size is checked before decoding, as readLinearImage does.
+        const std::string bytes = readFileBytes(path, kMaxImageFileBytes, "image");
+        checkImageDimensions(readImageDimensions(bytes, path), path);
+        cv::Mat bgr;
+        try {
+            bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+                               cv::IMREAD_COLOR);
+        } catch (const cv::Exception& e) {
+            throw Error(path + ": cannot decode the image (" + e.what() + ")");
+        }
         if (bgr.empty())
             throw Error(path + ": cannot read the image (missing, unreadable or not an image)");
         cv::cvtColor(bgr, frame.data, cv::COLOR_BGR2RGB);

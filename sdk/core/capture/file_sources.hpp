@@ -3,6 +3,7 @@
 // videoio), an image sequence (HDR frames stay HDR) and a still image repeated as a stream.
 #include "core/capture/frame_source.hpp"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,15 @@ private:
     long long next_ = 0;
 };
 
-// Numbered images: a printf pattern ("frames/%04d.exr", first index 0 or 1) or a directory
-// (its image files in name order). EXR/HDR frames come as RgbFloat, others as Rgb8; every
+// Most images an ImageSequenceSource lists (a directory or a pattern): 10^6, nine hours at 30 Hz.
+inline constexpr std::size_t kMaxSequenceFrames = 1000000;
+// Widest number a sequence pattern may ask for ("%09d"): wider only pads, and 10^9 frames is
+// already past kMaxSequenceFrames.
+inline constexpr int kMaxSequencePatternWidth = 9;
+
+// Numbered images: a pattern with one %d, %Nd or %0Nd (N <= kMaxSequencePatternWidth, e.g.
+// "frames/%04d.exr"), indices consecutive from 0 or 1 up to the first missing one, or a directory
+// (its image files in name order); at most kMaxSequenceFrames either way. EXR/HDR frames come as RgbFloat, others as Rgb8; every
 // frame must have the size of the first. Timestamps are index / rate_hz.
 class ImageSequenceSource : public FrameSource {
 public:

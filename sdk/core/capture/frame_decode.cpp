@@ -104,6 +104,7 @@ const std::vector<std::uint8_t>& standardHuffmanSegment()
 struct JpegHeader {
     std::size_t start_of_scan = 0; // offset of the first SOS marker
     bool has_huffman_tables = false;
+    int width = 0, height = 0; // from the start-of-frame segment (0: none before the scan)
 };
 
 // Walks the marker segments from SOI to the first SOS and checks that an EOI follows the scan.
@@ -144,6 +145,13 @@ JpegHeader parseJpegHeader(const Frame& frame, const std::uint8_t* p, std::size_
         }
         if (marker == 0xC4)
             header.has_huffman_tables = true;
+        // SOF0..SOF15 (not DHT, JPG, DAC): the size the decoder would allocate for.
+        if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+            if (length < 7)
+                throw corrupt("truncated start-of-frame segment");
+            header.height = (p[i + 5] << 8) | p[i + 6];
+            header.width = (p[i + 7] << 8) | p[i + 8];
+        }
         i += 2 + length;
     }
     // In entropy-coded data 0xFF is always followed by 0x00 or a restart marker, so an FF D9
@@ -170,6 +178,15 @@ void decodeMjpeg(const Frame& frame, cv::Mat& rgb)
     const std::uint8_t* bytes = frame.data.ptr<std::uint8_t>();
     const std::size_t n = frame.data.total();
     const JpegHeader header = parseJpegHeader(frame, bytes, n);
+    // Checked before decoding: a torn frame may declare 65535×65535 (12 GB decoded).
+    if (header.width == 0 || header.height == 0)
+        throw Error("corrupt MJPEG " + frameName(frame) + ", " + std::to_string(n) +
+                    " bytes: no start-of-frame segment (or a zero size) before the image data");
+    if (header.width != frame.width || header.height != frame.height)
+        throw Error("cannot decode " + frameName(frame) + ": the JPEG is " + sizeText(header.width, header.height) +
+                    ", not the negotiated " + sizeText(frame.width, frame.height));
+    if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()) - standardHuffmanSegment().size())
+        throw Error("corrupt MJPEG " + frameName(frame) + ": " + std::to_string(n) + " bytes is too large for a frame");
 
     thread_local std::vector<std::uint8_t> patched; // reused: cameras that omit DHT omit it every frame
     if (!header.has_huffman_tables) {

@@ -17,6 +17,10 @@ namespace {
 
 bool finite(float x) { return x - x == 0.0f; }
 
+// All three channels finite, tested per channel (× 0 turns ±Inf into NaN): a sum of channels
+// would overflow on finite values near FLT_MAX and lose them.
+bool finitePixel(float r, float g, float b) { return finite(r * 0.0f + g * 0.0f + b * 0.0f); }
+
 std::uint8_t encodeSrgb8(float linear)
 {
     const float c = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f; // NaN → 0
@@ -159,7 +163,7 @@ void CubeMapBuilder::averageFiniteOnly(const cv::Vec3f* src, int face, cv::Vec3f
         const std::size_t t = static_cast<std::size_t>(span.texel) - first;
         for (int q = 0; q < span.count; ++q) {
             const cv::Vec3f& p = src[span.start + q];
-            if (!finite(p[0] + p[1] + p[2]))
+            if (!finitePixel(p[0], p[1], p[2]))
                 continue;
             for (int c = 0; c < 3; ++c)
                 acc[3 * t + static_cast<std::size_t>(c)] += static_cast<double>(span.weight) * p[c];
@@ -190,7 +194,7 @@ void CubeMapBuilder::finishFace(const Panorama& pano, int face, CubeMapFormat fo
         for (std::size_t stripe = 1; stripe < sums_.size(); ++stripe)
             v += sums_[stripe][first + k];
         linear[k] = v * inverse_weight_[first + k];
-        nonfinite = nonfinite || !finite(linear[k][0] + linear[k][1] + linear[k][2]);
+        nonfinite = nonfinite || !finitePixel(linear[k][0], linear[k][1], linear[k][2]);
     }
     if (nonfinite)
         averageFiniteOnly(src, face, linear.data()); // NaN/Inf in the source: rare, done slowly
@@ -203,7 +207,7 @@ void CubeMapBuilder::finishFace(const Panorama& pano, int face, CubeMapFormat fo
         const auto* l = looked_up.ptr<cv::Vec3f>(0);
         for (std::size_t k = 0; k < per_face; ++k)
             if (inverse_weight_[first + k] == 0.0f)
-                linear[k] = finite(l[k][0] + l[k][1] + l[k][2]) ? l[k] : cv::Vec3f(0.0f, 0.0f, 0.0f);
+                linear[k] = finitePixel(l[k][0], l[k][1], l[k][2]) ? l[k] : cv::Vec3f(0.0f, 0.0f, 0.0f);
     } else {
         for (std::int32_t k = bilinear_begin_[static_cast<std::size_t>(face)];
              k < bilinear_begin_[static_cast<std::size_t>(face) + 1]; ++k) {
@@ -212,7 +216,7 @@ void CubeMapBuilder::finishFace(const Panorama& pano, int face, CubeMapFormat fo
         const cv::Vec3f top = p[0] * (1.0f - tap.fx) + p[tap.right] * tap.fx;
         const cv::Vec3f bottom = p[tap.down] * (1.0f - tap.fx) + p[tap.down + tap.right] * tap.fx;
         const cv::Vec3f v = top * (1.0f - tap.fy) + bottom * tap.fy;
-        linear[static_cast<std::size_t>(tap.texel)] = finite(v[0] + v[1] + v[2]) ? v : cv::Vec3f(0.0f, 0.0f, 0.0f);
+        linear[static_cast<std::size_t>(tap.texel)] = finitePixel(v[0], v[1], v[2]) ? v : cv::Vec3f(0.0f, 0.0f, 0.0f);
         }
     }
 

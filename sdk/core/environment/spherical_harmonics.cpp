@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -191,35 +192,48 @@ RowSums rowSumsGeneric(const float* row, const ProjectionTables& t)
 
 bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x + v.y + v.z); }
 
-// Zeroes the pixels whose r + g + b is not finite (the rule WorkingImage uses) and counts them.
-long long zeroNonFinite(std::vector<float>& rgb)
+bool isFinite(const RowSums& r)
 {
-    long long bad = 0;
-    for (std::size_t p = 0; p < rgb.size(); p += 3) {
-        if (!std::isfinite(rgb[p] + rgb[p + 1] + rgb[p + 2])) {
-            rgb[p] = rgb[p + 1] = rgb[p + 2] = 0.0f;
-            ++bad;
-        }
-    }
-    return bad;
+    return isFinite(r.sum) && isFinite(r.cos_az) && isFinite(r.sin_az) && isFinite(r.cos_2az) && isFinite(r.sin_2az);
 }
 
-// The projection of a CV_32FC3 grid, every pixel. A row with NaN/Inf (its double sum is then not
-// finite, so clean rows cost nothing extra) is redone from a copy with those pixels set to 0.
+// A pixel is used when all three channels are finite (a finite 3e38 is a value, not an error).
+bool isFinitePixel(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+// The exact row sums, in double: for a row whose float sums overflowed (values near FLT_MAX, or
+// ones that cancel) or that holds NaN/Inf, which are skipped and counted.
+RowSums rowSumsExact(const float* row, int width, long long& nonfinite)
+{
+    RowSums r{};
+    for (int i = 0; i < width; ++i) {
+        const float* p = row + 3 * i;
+        if (!isFinitePixel(p)) {
+            ++nonfinite;
+            continue;
+        }
+        const glm::dvec3 l(p[0], p[1], p[2]);
+        const double az = 2.0 * kPi * ((i + 0.5) / width - 0.5);
+        r.sum += l;
+        r.cos_az += l * std::cos(az);
+        r.sin_az += l * std::sin(az);
+        r.cos_2az += l * std::cos(2.0 * az);
+        r.sin_2az += l * std::sin(2.0 * az);
+    }
+    return r;
+}
+
+// The projection of a CV_32FC3 grid, every pixel. A row whose fast float sums are not finite
+// (NaN/Inf, or float overflow; clean rows cost nothing extra) is redone exactly in double.
 SphericalHarmonics projectGrid(const cv::Mat& rgb, long long& nonfinite)
 {
     const ProjectionTables& t = tablesFor(rgb.cols, rgb.rows);
     const auto sums = t.quarter_fold ? rowSumsQuarterFold : rowSumsGeneric;
-    thread_local std::vector<float> clean;
     std::array<glm::dvec3, 9> c{};
     for (int j = 0; j < rgb.rows; ++j) {
         const float* row = rgb.ptr<float>(j);
         RowSums r = sums(row, t);
-        if (!isFinite(r.sum)) {
-            clean.assign(row, row + 3 * rgb.cols);
-            nonfinite += zeroNonFinite(clean);
-            r = sums(clean.data(), t);
-        }
+        if (!isFinite(r))
+            r = rowSumsExact(row, rgb.cols, nonfinite);
         const RowWeights& w = t.rows[static_cast<std::size_t>(j)];
         c[0] += w.w0 * r.sum;
         c[1] += w.wc * r.cos_az;         // y  = cos az cos el
@@ -243,26 +257,22 @@ SphericalHarmonics projectGrid(const cv::Mat& rgb, long long& nonfinite)
 // (WorkingImage's block means weight rows equally, which near the poles, where a block's rows
 // differ most in solid angle, multiplies a small light's flux by up to 2.8 at the zenith.)
 // NaN/Inf pixels count as black, as at full resolution.
-long long blockAverage(const cv::Mat& rgb, int s, const ProjectionTables& source, cv::Mat& out)
+void blockAverage(const cv::Mat& rgb, int s, const ProjectionTables& source, cv::Mat& out, ShProjectionCounts& counts)
 {
     const int n = 3 * rgb.cols;
     out.create(rgb.rows / s, rgb.cols / s, CV_32FC3);
-    thread_local std::vector<float> sum, clean;
+    thread_local std::vector<float> sum;
     sum.resize(static_cast<std::size_t>(n));
-    long long bad = 0;
     for (int by = 0; by < out.rows; ++by) {
         double total = 0.0;
         for (int dy = 0; dy < s; ++dy)
             total += source.rows[static_cast<std::size_t>(by * s + dy)].w0;
-        const auto accumulate = [&](bool sanitise) {
+        const auto weight = [&](int dy) { return source.rows[static_cast<std::size_t>(by * s + dy)].w0 / (total * s); };
+        float check = 0.0f; // 0 unless a NaN/Inf (or a float overflow) reached a block
+        {
             for (int dy = 0; dy < s; ++dy) {
                 const float* row = rgb.ptr<float>(by * s + dy);
-                if (sanitise) {
-                    clean.assign(row, row + n);
-                    bad += zeroNonFinite(clean);
-                    row = clean.data();
-                }
-                const auto w = static_cast<float>(source.rows[static_cast<std::size_t>(by * s + dy)].w0 / (total * s));
+                const auto w = static_cast<float>(weight(dy));
                 float* acc = sum.data();
                 if (dy == 0)
                     for (int k = 0; k < n; ++k)
@@ -271,7 +281,6 @@ long long blockAverage(const cv::Mat& rgb, int s, const ProjectionTables& source
                     for (int k = 0; k < n; ++k)
                         acc[k] += w * row[k];
             }
-            float check = 0.0f; // NaN/Inf anywhere in the block row reaches it
             auto* o = out.ptr<cv::Vec3f>(by);
             for (int bx = 0; bx < out.cols; ++bx) {
                 cv::Vec3f v(0.0f, 0.0f, 0.0f);
@@ -279,14 +288,38 @@ long long blockAverage(const cv::Mat& rgb, int s, const ProjectionTables& source
                 for (int k = 0; k < 3 * s; k += 3)
                     v += cv::Vec3f(b[k], b[k + 1], b[k + 2]);
                 o[bx] = v;
-                check += v[0] + v[1] + v[2];
+                check += v[0] * 0.0f + v[1] * 0.0f + v[2] * 0.0f; // NaN for NaN/Inf, else 0
             }
-            return std::isfinite(check);
-        };
-        if (!accumulate(false))
-            accumulate(true);
+        }
+        if (check == 0.0f)
+            continue;
+        // Exactly, in double: NaN/Inf pixels count as black (and are counted); a mean beyond
+        // float's range (only values within rounding of FLT_MAX) saturates at FLT_MAX, counted.
+        auto* o = out.ptr<cv::Vec3f>(by);
+        for (int bx = 0; bx < out.cols; ++bx) {
+            double v[3] = {0.0, 0.0, 0.0};
+            for (int dy = 0; dy < s; ++dy) {
+                const float* p = rgb.ptr<float>(by * s + dy) + 3 * bx * s;
+                const double w = weight(dy);
+                for (int dx = 0; dx < s; ++dx, p += 3) {
+                    if (!isFinitePixel(p)) {
+                        ++counts.nonfinite;
+                        continue;
+                    }
+                    for (int c = 0; c < 3; ++c)
+                        v[c] += w * p[c];
+                }
+            }
+            for (int c = 0; c < 3; ++c) {
+                constexpr double kMax = std::numeric_limits<float>::max();
+                if (std::abs(v[c]) > kMax) {
+                    ++counts.saturated;
+                    v[c] = std::copysign(kMax, v[c]);
+                }
+                o[bx][c] = static_cast<float>(v[c]);
+            }
+        }
     }
-    return bad;
 }
 
 } // namespace
@@ -334,6 +367,16 @@ void addToSh(SphericalHarmonics& sh, const glm::dvec3& direction, const glm::dve
 
 SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOptions& options, long long* nonfinite)
 {
+    ShProjectionCounts counts;
+    SphericalHarmonics sh = projectToSh(equirect_rgb, options, counts);
+    if (nonfinite)
+        *nonfinite = counts.nonfinite;
+    return sh;
+}
+
+SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOptions& options, ShProjectionCounts& counts)
+{
+    counts = {};
     if (equirect_rgb.empty())
         throw Error("projectToSh: the radiance map is empty");
     if (equirect_rgb.type() != CV_32FC3)
@@ -343,20 +386,14 @@ SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOp
         throw Error("projectToSh: the radiance map must be an equirectangular panorama with width = 2 x height, got " +
                     std::to_string(equirect_rgb.cols) + "x" + std::to_string(equirect_rgb.rows));
 
-    long long bad = 0;
-    SphericalHarmonics sh;
     const int scale = workingScale(equirect_rgb.cols, equirect_rgb.rows, options.max_width);
     if (scale > 1) {
         thread_local cv::Mat reduced;
-        bad = blockAverage(equirect_rgb, scale, tablesFor(equirect_rgb.cols, equirect_rgb.rows), reduced);
+        blockAverage(equirect_rgb, scale, tablesFor(equirect_rgb.cols, equirect_rgb.rows), reduced, counts);
         long long none = 0; // the block means are finite
-        sh = projectGrid(reduced, none);
-    } else {
-        sh = projectGrid(equirect_rgb, bad);
+        return projectGrid(reduced, none);
     }
-    if (nonfinite)
-        *nonfinite = bad;
-    return sh;
+    return projectGrid(equirect_rgb, counts.nonfinite);
 }
 
 glm::dvec3 shIrradiance(const SphericalHarmonics& sh, const glm::dvec3& normal)

@@ -33,10 +33,21 @@ struct ShProjectionOptions {
     int max_width = 256;
 };
 
+// What a projection could not take as it was.
+struct ShProjectionCounts {
+    long long nonfinite = 0; // pixels with a NaN/Inf channel: ignored (their solid angle is black)
+    long long saturated = 0; // block-mean channels beyond float's range (within rounding of
+                             // FLT_MAX): stored as ±FLT_MAX
+};
+
 // Projects an equirectangular CV_32FC3 linear-RGB map (2:1) with exact per-pixel solid angles.
-// NaN/Inf pixels are ignored (their solid angle counts as black) and counted in `nonfinite`.
+// Every finite value is used as it is (negative ones too: the projection is linear), in double
+// wherever float sums could overflow, so the coefficients are finite for every finite map
+// (|L| ≤ FLT_MAX gives |L_lm| < 1.6e39). NaN/Inf pixels are ignored and counted in `nonfinite`.
 SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOptions& options = {},
                                long long* nonfinite = nullptr);
+SphericalHarmonics projectToSh(const cv::Mat& equirect_rgb, const ShProjectionOptions& options,
+                               ShProjectionCounts& counts);
 
 // Irradiance E(n) = ∫ L(ω) max(0, n·ω) dω at unit normal n from radiance coefficients, using
 // the clamped-cosine convolution Â0 = π, Â1 = 2π/3, Â2 = π/4.

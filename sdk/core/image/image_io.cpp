@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/image/color.hpp"
+#include "core/image/image_header.hpp"
 #include "core/io/file_io.hpp"
 
 #include <opencv2/core.hpp>
@@ -14,6 +15,9 @@
 #include <array>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace lumis {
@@ -53,68 +57,120 @@ const std::vector<float>& srgbDecodeTable(int levels)
     return levels == 256 ? t8 : t16;
 }
 
-template <typename T>
-cv::Mat decodeSrgb(const cv::Mat& src, int levels)
+// Source channel order → R, G, B: gray repeats channel 0; BGR and BGRA are swapped.
+std::array<int, 3> rgbSourceChannels(int channels)
 {
-    const std::vector<float>& lut = srgbDecodeTable(levels);
-    cv::Mat out(src.size(), CV_MAKETYPE(CV_32F, src.channels()));
-    const int n = src.cols * src.channels();
+    if (channels == 1)
+        return {0, 0, 0};
+    return {2, 1, 0};
+}
+
+// One pass from the decoded image (any channel count OpenCV gives, 8/16-bit through the sRGB
+// table, float as stored) to CV_32FC3 R, G, B: the only float copy the loader makes.
+template <typename T>
+void convertToLinearRgb(const cv::Mat& src, cv::Mat& out, const std::vector<float>* lut)
+{
+    const int channels = src.channels();
+    const std::array<int, 3> from = rgbSourceChannels(channels);
     for (int y = 0; y < src.rows; ++y) {
         const T* s = src.ptr<T>(y);
         float* d = out.ptr<float>(y);
-        for (int i = 0; i < n; ++i)
-            d[i] = lut[s[i]];
+        for (int x = 0; x < src.cols; ++x, s += channels, d += 3) {
+            for (int c = 0; c < 3; ++c) {
+                const T v = s[from[static_cast<std::size_t>(c)]];
+                if constexpr (std::is_integral_v<T>)
+                    d[c] = (*lut)[v];
+                else
+                    d[c] = static_cast<float>(v);
+            }
+        }
     }
-    return out;
+}
+
+// OpenCV reads its own pixel limit once, at the first decode: a second guard behind the header
+// check (a user's own, smaller setting wins).
+void limitOpenCvPixels()
+{
+    static const bool done = [] {
+        ::setenv("CV_IO_MAX_IMAGE_PIXELS", std::to_string(kMaxImagePixels).c_str(), 0);
+        return true;
+    }();
+    (void)done;
 }
 
 } // namespace
 
 LinearImage readLinearImage(const std::string& path)
 {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        throw Error("cannot read image '" + path + "': no such file");
-    if (std::filesystem::is_directory(path, ec))
-        throw Error("cannot read image '" + path + "': it is a directory");
-    if (std::filesystem::file_size(path, ec) == 0)
+    // Refuses folders, devices and FIFOs, and files larger than any image lumis accepts.
+    std::string bytes = readFileBytes(path, kMaxImageFileBytes, "image");
+    if (bytes.empty())
         throw Error("cannot read image '" + path + "': the file is empty");
+    // The declared size is checked before anything is decoded (a 73-byte header can declare 4 Gpx).
+    const ImageDimensions declared = readImageDimensions(bytes, path);
+    checkImageDimensions(declared, path);
     enableOpenExr();
+    limitOpenCvPixels();
 
     cv::Mat raw;
     try {
-        raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+        const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1,
+                              const_cast<char*>(bytes.data())); // imdecode only reads it
+        raw = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
         throw Error("cannot decode image '" + path + "': " + e.what());
     }
+    std::string().swap(bytes); // the encoded file is not needed once decoded
     if (raw.empty())
         throw Error("cannot decode image '" + path +
                     "': not a supported image format (EXR, HDR, PNG, JPEG, ...) or the file is corrupt");
+    if (static_cast<std::uint64_t>(raw.cols) != declared.width || static_cast<std::uint64_t>(raw.rows) != declared.height)
+        throw Error("cannot decode image '" + path + "': its header declares " + std::to_string(declared.width) + "x" +
+                    std::to_string(declared.height) + " but it decodes to " + std::to_string(raw.cols) + "x" +
+                    std::to_string(raw.rows));
+    const int channels = raw.channels();
+    if (channels != 1 && channels != 3 && channels != 4)
+        throw Error("cannot use image '" + path + "': " + std::to_string(channels) +
+                    " channels (expected 1, 3 or 4)");
 
-    cv::Mat linear;
     bool hdr = false;
+    cv::Mat rgb;
     switch (raw.depth()) {
-    case CV_8U: linear = decodeSrgb<std::uint8_t>(raw, 256); break;
-    case CV_16U: linear = decodeSrgb<std::uint16_t>(raw, 65536); break;
-    case CV_16F:
-    case CV_32F:
-    case CV_64F:
-        raw.convertTo(linear, CV_32F);
-        hdr = true;
+    case CV_8U:
+        rgb.create(raw.size(), CV_32FC3);
+        convertToLinearRgb<std::uint8_t>(raw, rgb, &srgbDecodeTable(256));
         break;
+    case CV_16U:
+        rgb.create(raw.size(), CV_32FC3);
+        convertToLinearRgb<std::uint16_t>(raw, rgb, &srgbDecodeTable(65536));
+        break;
+    case CV_32F:
+        hdr = true;
+        if (channels == 3) { // in place: no second float copy
+            for (int y = 0; y < raw.rows; ++y) {
+                auto* p = raw.ptr<cv::Vec3f>(y);
+                for (int x = 0; x < raw.cols; ++x)
+                    std::swap(p[x][0], p[x][2]);
+            }
+            rgb = std::move(raw);
+        } else {
+            rgb.create(raw.size(), CV_32FC3);
+            convertToLinearRgb<float>(raw, rgb, nullptr);
+        }
+        break;
+    case CV_16F:
+    case CV_64F: {
+        hdr = true;
+        cv::Mat as_float;
+        raw.convertTo(as_float, CV_32F);
+        raw.release();
+        rgb.create(as_float.size(), CV_32FC3);
+        convertToLinearRgb<float>(as_float, rgb, nullptr);
+        break;
+    }
     default:
         throw Error("cannot use image '" + path + "': unsupported pixel type " +
                     cv::typeToString(raw.type()) + " (expected 8/16-bit or float)");
-    }
-
-    cv::Mat rgb;
-    switch (linear.channels()) {
-    case 1: cv::cvtColor(linear, rgb, cv::COLOR_GRAY2RGB); break;
-    case 3: cv::cvtColor(linear, rgb, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(linear, rgb, cv::COLOR_BGRA2RGB); break;
-    default:
-        throw Error("cannot use image '" + path + "': " + std::to_string(linear.channels()) +
-                    " channels (expected 1, 3 or 4)");
     }
     return {rgb, hdr};
 }

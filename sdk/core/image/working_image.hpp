@@ -11,7 +11,9 @@ struct WorkingImage {
     cv::Mat peak_luminance; // CV_32F luminance of the per-channel maxima of each block (the
                             // brightest pixel's luminance when one pixel holds all three)
     int scale = 1;          // source pixels per working pixel along each axis
-    long long nonfinite = 0;
+    long long nonfinite = 0;       // pixels with a NaN/Inf channel: dropped from their block
+    long long negative_pixels = 0; // pixels with a negative channel: averaged in (block means clamp at 0)
+    long long saturated = 0;       // luminances beyond FLT_MAX (finite channels all near it): stored as FLT_MAX
     float max_luminance = 0.0f;
 };
 

@@ -68,11 +68,13 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
         if (o != 0 && o != c.owner)
             return;
         const float* p = pano.rgb.ptr<float>(j) + 3 * i;
-        const float raw = p[0] + p[1] + p[2];
-        if (!(raw - raw == 0.0f))
-            return; // NaN/Inf: ignored (counted by the working pass)
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+            return; // NaN/Inf: ignored (counted by the working pass); a finite 3e38 is a value
         const float r = std::max(p[0], 0.0f), g = std::max(p[1], 0.0f), bl = std::max(p[2], 0.0f);
-        const float y = color::luminance(r, g, bl);
+        // In double: three channels near FLT_MAX must not sum past it.
+        const auto y = static_cast<float>(std::min(static_cast<double>(color::kLumaR) * r + static_cast<double>(color::kLumaG) * g +
+                                                       static_cast<double>(color::kLumaB) * bl,
+                                                   static_cast<double>(std::numeric_limits<float>::max())));
         const glm::dvec3 pixel_excess = glm::dvec3(r, g, bl) - bg;
         excess += pixel_excess * b.full_grid.solidAngle(j);
         addToSh(excess_sh, b.full_grid.direction(i, j), pixel_excess, b.full_grid.solidAngle(j));
@@ -133,6 +135,7 @@ Light measureCandidate(const Panorama& pano, const LightCandidate& c, DetectionB
     shape.contrast = bg_y > 0.0 ? core_mean / bg_y : std::numeric_limits<double>::infinity();
     shape.flatness = peak > bg_y ? (core_mean - bg_y) / (peak - bg_y) : 0.0;
     shape.core_pixels = core_pixels;
+    shape.background = bg;
     return light;
 }
 

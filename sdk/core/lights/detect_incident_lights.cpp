@@ -52,12 +52,15 @@ LuminanceStatistics beginEstimate(const Panorama& pano, const LightDetectionOpti
     buildWorkingImage(pano.rgb, workingScale(pano.width(), pano.height(), opt.working_width), b.work);
     est.working_width = b.work.mean_rgb.cols;
     est.nonfinite_pixels = b.work.nonfinite;
+    est.negative_pixels = b.work.negative_pixels;
     b.work_grid.resize(b.work.mean_rgb.cols, b.work.mean_rgb.rows);
     const LuminanceStatistics stats = luminanceStatistics(b.work.mean_luminance, b.work_grid, b.histogram);
     est.background_luminance = stats.median;
     est.total_irradiance = stats.total_irradiance;
     // Order-2 harmonics need little resolution: the working image, reduced further.
-    est.sh = projectToSh(b.work.mean_rgb, ShProjectionOptions{256});
+    ShProjectionCounts sh_counts;
+    est.sh = projectToSh(b.work.mean_rgb, ShProjectionOptions{256}, sh_counts);
+    est.saturated_values = b.work.saturated + sh_counts.saturated;
     est.ambient_sh = est.sh;
     return stats;
 }

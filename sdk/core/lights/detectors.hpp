@@ -35,6 +35,7 @@ struct DetectionBuffers {
     std::vector<float> aperture_luminance;
     std::vector<LightCandidate> candidates;
     cv::Mat thesis_gray, thesis_blur, thesis_mask, thesis_region;
+    cv::Mat ambient; // CV_32FC3, working resolution: the map with the reported lights removed
 };
 
 // Both modes start here: the working image, its grid and statistics, and the estimate's
@@ -56,6 +57,7 @@ struct CandidateShape {
     double flatness = 0;  // (mean core − background) ÷ (peak − background): ≈ 0.9–1 for a disc,
                           // ≈ 0.7 for a smooth (Gaussian or inverse-square) blob
     int core_pixels = 0;  // full-resolution pixels above half the peak
+    glm::dvec3 background{0.0}; // the ring's median radiance, which replaces the aperture in the ambient
 };
 
 // Sphere mode, step 2: measures a candidate on the full-resolution pixels of its aperture, with

@@ -68,6 +68,8 @@ struct LightEstimate {
     double threshold = 0;            // luminance a candidate pixel had to exceed
     double total_irradiance = 0;     // ∫ Y dω over the whole sphere
     long long nonfinite_pixels = 0;  // NaN/Inf pixels, ignored
+    long long negative_pixels = 0;   // pixels with a negative channel: averaged in, blocks clamped at 0
+    long long saturated_values = 0;  // values past FLT_MAX (finite input near it): stored as FLT_MAX
     int candidates = 0;              // regions measured before the contrast/shape/power/merge rules
     double time_ms = 0;              // wall time of the whole detection
 

@@ -8,12 +8,74 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <limits>
+#include <unordered_map>
+#include <utility>
 #include <cstdio>
 #include <string>
 #include <cmath>
 
 namespace lumis::detail {
 namespace {
+
+// What removing a light takes out of the map: its excess SH, and its aperture's full-resolution
+// pixels with the background that replaces them (merged lights keep both sets).
+struct LightRemoval {
+    SphericalHarmonics sh;
+    std::vector<std::pair<int, glm::vec3>> pixels; // (row · width + column, replacement)
+
+    LightRemoval& operator+=(const LightRemoval& o)
+    {
+        sh += o.sh;
+        pixels.insert(pixels.end(), o.pixels.begin(), o.pixels.end());
+        return *this;
+    }
+};
+
+// The working image with the removed lights' pixels replaced by their backgrounds. Each block
+// a light touches is recomputed from the source in double (as buildWorkingImage weighs it), never
+// by subtracting: a 1e30 pixel and a background of 1 do not both fit in one float.
+void buildAmbientMap(const Panorama& pano, const std::vector<LightRemoval>& removals, DetectionBuffers& b)
+{
+    b.work.mean_rgb.copyTo(b.ambient);
+    const int s = b.work.scale, w = pano.width(), ww = b.ambient.cols;
+    std::unordered_map<int, glm::vec3> replaced;
+    std::vector<int> blocks;
+    for (const LightRemoval& r : removals) {
+        for (const auto& [pixel, background] : r.pixels) {
+            replaced[pixel] = background;
+            blocks.push_back((pixel / w / s) * ww + (pixel % w) / s);
+        }
+    }
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    for (const int block : blocks) {
+        const int bx = block % ww, by = block / ww;
+        glm::dvec3 sum(0.0);
+        double weight = 0.0;
+        for (int j = by * s; j < (by + 1) * s; ++j) {
+            const double omega = b.full_grid.solidAngle(j);
+            for (int i = bx * s; i < (bx + 1) * s; ++i) {
+                const auto found = replaced.find(j * w + i);
+                glm::dvec3 v;
+                if (found != replaced.end()) {
+                    v = glm::dvec3(found->second);
+                } else {
+                    const float* p = pano.rgb.ptr<float>(j) + 3 * i;
+                    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                        continue; // dropped, as in the working image
+                    v = glm::dvec3(p[0], p[1], p[2]);
+                }
+                sum += omega * v;
+                weight += omega;
+            }
+        }
+        const glm::dvec3 mean = weight > 0.0 ? sum / weight : glm::dvec3(0.0);
+        auto& out = b.ambient.at<cv::Vec3f>(by, bx);
+        for (int c = 0; c < 3; ++c)
+            out[c] = static_cast<float>(std::clamp(mean[c], 0.0, static_cast<double>(std::numeric_limits<float>::max())));
+    }
+}
 
 constexpr int kUnresolvedCorePixels = 4;
 // A clipped region of one or two pixels cannot be told from clipped sensor or render noise.
@@ -26,7 +88,7 @@ double angleBetween(const glm::dvec3& a, const glm::dvec3& b)
 
 // Lights whose discs are closer than `merge_angle` become one light: irradiance and area add,
 // the direction is the irradiance-weighted mean.
-void mergeCloseLights(std::vector<Light>& lights, std::vector<SphericalHarmonics>& excess_sh, double merge_angle)
+void mergeCloseLights(std::vector<Light>& lights, std::vector<LightRemoval>& excess_sh, double merge_angle)
 {
     bool merged = true;
     while (merged) {
@@ -56,7 +118,7 @@ void mergeCloseLights(std::vector<Light>& lights, std::vector<SphericalHarmonics
 }
 
 // Sorts the lights (and their SH, kept alongside) strongest first.
-void sortByIrradiance(std::vector<Light>& lights, std::vector<SphericalHarmonics>& excess_sh)
+void sortByIrradiance(std::vector<Light>& lights, std::vector<LightRemoval>& excess_sh)
 {
     std::vector<std::size_t> order(lights.size());
     for (std::size_t k = 0; k < order.size(); ++k)
@@ -64,7 +126,7 @@ void sortByIrradiance(std::vector<Light>& lights, std::vector<SphericalHarmonics
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return lights[a].irradiance > lights[b].irradiance; });
     std::vector<Light> sorted_lights;
-    std::vector<SphericalHarmonics> sorted_sh;
+    std::vector<LightRemoval> sorted_sh;
     for (const std::size_t k : order) {
         sorted_lights.push_back(lights[k]);
         sorted_sh.push_back(excess_sh[k]);
@@ -102,7 +164,7 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
                                                     [](const LightCandidate& c) { return !c.skirt; }));
 
     std::vector<Light> lights;
-    std::vector<SphericalHarmonics> excess_sh;
+    std::vector<LightRemoval> excess_sh;
     for (const LightCandidate& c : b.candidates) {
         if (c.skirt)
             continue;
@@ -120,7 +182,12 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
         const bool big_enough = !light.saturated || shape.core_pixels >= kMinSaturatedCorePixels;
         if (light.solid_angle_sr > 0.0 && shape.contrast >= needed && sharp && big_enough) {
             lights.push_back(light);
-            excess_sh.push_back(sh);
+            LightRemoval removal{sh, {}};
+            const glm::vec3 ring_background(shape.background);
+            removal.pixels.reserve(b.aperture_index.size());
+            for (const int pixel : b.aperture_index)
+                removal.pixels.emplace_back(pixel, ring_background);
+            excess_sh.push_back(std::move(removal));
         } else if (light.solid_angle_sr > 0.0) {
             char detail[160];
             if (shape.contrast < needed)
@@ -157,9 +224,8 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
     for (Light& l : lights)
         l.relative_intensity = stats.mean > 0.0 ? l.intensity / stats.mean : 0.0;
     // The ambient: the map without the lights that are reported (the others stay in it).
-    est.ambient_sh = est.sh;
-    for (const SphericalHarmonics& sh : excess_sh)
-        est.ambient_sh -= sh;
+    buildAmbientMap(pano, excess_sh, b);
+    est.ambient_sh = projectToSh(b.ambient, ShProjectionOptions{256});
     est.lights = std::move(lights);
     return est;
 }

@@ -1,6 +1,7 @@
 #include "core/tracking/camera_intrinsics.hpp"
 
 #include "core/error.hpp"
+#include "core/tracking/calibration_file.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -50,8 +51,13 @@ cv::Mat readMatrix(const cv::FileNode& node, const std::string& what, const std:
         const cv::FileNode rows = node["rows"], cols = node["cols"];
         if (!rows.isInt() || !cols.isInt())
             fail(what, "'" + key + "' has 'data' but no integer 'rows' and 'cols'");
+        // In 64 bits: rows × cols of two ints overflows an int (and negative sizes are refused).
+        const long long declared = static_cast<long long>(static_cast<int>(rows)) * static_cast<int>(cols);
+        if (static_cast<int>(rows) < 1 || static_cast<int>(cols) < 1)
+            fail(what, "'" + key + "' has rows = " + std::to_string(static_cast<int>(rows)) + ", cols = " +
+                           std::to_string(static_cast<int>(cols)) + " (both must be at least 1)");
         m = numberList(node["data"], what, key);
-        if (m.rows != static_cast<int>(rows) * static_cast<int>(cols))
+        if (m.rows != declared)
             fail(what, "'" + key + "' has " + std::to_string(m.rows) + " numbers in 'data' for " +
                            std::to_string(static_cast<int>(rows)) + "x" + std::to_string(static_cast<int>(cols)));
         m = m.reshape(1, static_cast<int>(rows));
@@ -157,16 +163,8 @@ CameraIntrinsics CameraIntrinsics::scaledTo(int new_width, int new_height) const
 
 CameraIntrinsics readCameraIntrinsics(const std::string& path)
 {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        fail(path, "no such calibration file");
     cv::FileStorage fs;
-    try {
-        if (!fs.open(path, cv::FileStorage::READ))
-            fail(path, "cannot be opened as an OpenCV YAML, XML or JSON file");
-    } catch (const cv::Exception& e) {
-        fail(path, "is not a valid OpenCV YAML, XML or JSON file (" + e.err + ")");
-    }
+    openCalibrationFile(path, "camera calibration file", fs); // bounded size and nesting
 
     CameraIntrinsics c;
     std::string key;

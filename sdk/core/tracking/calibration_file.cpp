@@ -1,0 +1,123 @@
+#include "core/tracking/calibration_file.hpp"
+
+#include "core/error.hpp"
+#include "core/io/file_io.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <vector>
+
+namespace lumis {
+namespace {
+
+bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+// XML: open elements (<a>) minus closed ones (</a>); <?…?>, <!…> and <a/> do not nest.
+int xmlDepth(std::string_view t)
+{
+    int depth = 0, deepest = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (t[i] != '<')
+            continue;
+        const std::size_t close = t.find('>', i);
+        if (close == std::string_view::npos)
+            break;
+        const char kind = i + 1 < t.size() ? t[i + 1] : '\0';
+        if (kind == '/')
+            depth = std::max(0, depth - 1);
+        else if (kind != '?' && kind != '!' && t[close - 1] != '/')
+            deepest = std::max(deepest, ++depth);
+        i = close;
+    }
+    return deepest;
+}
+
+// YAML and JSON: flow depth ({ [) plus, for each line, the block levels open at its indentation
+// and the "- " entries that start it.
+int yamlDepth(std::string_view t)
+{
+    std::vector<std::size_t> block; // indentation columns of the open block levels
+    int flow = 0, deepest = 0;
+    char quote = '\0';
+    std::size_t i = 0;
+    while (i < t.size()) {
+        // Start of a line (outside flow and quotes): indentation and leading "- " entries.
+        std::size_t column = 0;
+        if (flow == 0 && quote == '\0') {
+            while (i < t.size() && t[i] == ' ') {
+                ++i;
+                ++column;
+            }
+            const bool content = i < t.size() && t[i] != '\n' && t[i] != '\r' && t[i] != '#';
+            if (content) {
+                while (!block.empty() && block.back() >= column)
+                    block.pop_back();
+                block.push_back(column);
+                while (i + 1 < t.size() && t[i] == '-' && isBlank(t[i + 1])) {
+                    i += 1;
+                    ++column;
+                    while (i < t.size() && t[i] == ' ') {
+                        ++i;
+                        ++column;
+                    }
+                    block.push_back(column);
+                }
+                deepest = std::max(deepest, static_cast<int>(block.size()));
+            }
+        }
+        // The rest of the line.
+        for (; i < t.size() && t[i] != '\n'; ++i) {
+            const char c = t[i];
+            if (quote != '\0') {
+                if (c == '\\' && quote == '"')
+                    ++i;
+                else if (c == quote)
+                    quote = '\0';
+                continue;
+            }
+            if (c == '"' || c == '\'') {
+                quote = c;
+            } else if (c == '#' && (i == 0 || isBlank(t[i - 1]))) {
+                while (i + 1 < t.size() && t[i + 1] != '\n')
+                    ++i;
+            } else if (c == '{' || c == '[') {
+                deepest = std::max(deepest, static_cast<int>(block.size()) + ++flow);
+            } else if ((c == '}' || c == ']') && flow > 0) {
+                --flow;
+            }
+        }
+        ++i; // the newline
+    }
+    return deepest;
+}
+
+} // namespace
+
+int markupNestingDepth(std::string_view text)
+{
+    const std::size_t first = text.find_first_not_of(" \t\r\n");
+    if (first != std::string_view::npos && text[first] == '<')
+        return xmlDepth(text);
+    return yamlDepth(text);
+}
+
+void openCalibrationFile(const std::string& path, std::string_view what, cv::FileStorage& fs)
+{
+    const std::string bytes = readFileBytes(path, kMaxCalibrationFileBytes, what);
+    const std::string name = std::string(what) + " '" + path + "'";
+    if (bytes.find_first_not_of(" \t\r\n") == std::string::npos)
+        throw Error("cannot read the " + name + ": the file is empty");
+    const int depth = markupNestingDepth(bytes);
+    if (depth > kMaxCalibrationNesting)
+        throw Error("cannot read the " + name + ": it nests " + std::to_string(depth) + " levels deep, more than " +
+                    std::to_string(kMaxCalibrationNesting) + " (kMaxCalibrationNesting)");
+    try {
+        if (!fs.open(bytes, cv::FileStorage::READ | cv::FileStorage::MEMORY))
+            throw Error("cannot read the " + name + ": not a readable OpenCV YAML, XML or JSON file");
+    } catch (const cv::Exception& e) {
+        throw Error("cannot read the " + name + ": not a readable OpenCV YAML, XML or JSON file (" + e.err + ")");
+    }
+}
+
+} // namespace lumis

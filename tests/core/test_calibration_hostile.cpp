@@ -1,0 +1,135 @@
+// Hostile calibration files and camera frames (issue 11): deep nesting, overflowing sizes and
+// JPEGs that declare more than they hold get an Error, never a crash or a huge allocation.
+#include "core/capture/dual_fisheye.hpp"
+#include "core/capture/frame_decode.hpp"
+#include "core/tracking/calibration_file.hpp"
+#include "core/tracking/camera_intrinsics.hpp"
+#include "support/error_text.hpp"
+#include "support/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+namespace {
+
+using lumis::test::contains;
+using lumis::test::errorOf;
+
+std::string writeFile(const lumis::test::TempDir& dir, const std::string& name, const std::string& text)
+{
+    const std::string path = (dir.path() / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+}
+
+std::string repeat(const std::string& s, int n)
+{
+    std::string out;
+    for (int i = 0; i < n; ++i)
+        out += s;
+    return out;
+}
+
+TEST(HostileCalibration, NestingIsMeasuredWithoutRecursion)
+{
+    EXPECT_EQ(lumis::markupNestingDepth("%YAML:1.0\nimage_width: 640\ncamera_matrix: !!opencv-matrix\n"
+                                        "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 2. ]\n"),
+              3);
+    EXPECT_EQ(lumis::markupNestingDepth("{\"a\": {\"b\": [1, 2, \"[{\"]}}"), 4); // the root line counts one
+    EXPECT_EQ(lumis::markupNestingDepth("<?xml version=\"1.0\"?>\n<opencv_storage><K><data>1</data></K><e/></opencv_storage>"), 3);
+    EXPECT_EQ(lumis::markupNestingDepth("a:\n  - - - x # [[[[\n"), 5);
+    EXPECT_EQ(lumis::markupNestingDepth(repeat("[", 1000000)), 1000001);
+}
+
+TEST(HostileCalibration, DeeplyNestedFilesAreRefusedBeforeOpenCvParsesThem)
+{
+    lumis::test::TempDir dir;
+    std::string block;
+    for (int level = 0; level < 200; ++level)
+        block += std::string(static_cast<std::size_t>(2 * level), ' ') + "k:\n";
+    const std::string files[] = {
+        writeFile(dir, "flow.yml", "%YAML:1.0\ncamera_matrix: " + repeat("[", 200000) + repeat("]", 200000) + "\n"),
+        writeFile(dir, "deep.json", "{\"camera_matrix\": " + repeat("{\"a\":", 100000) + "1" + repeat("}", 100000) + "}"),
+        writeFile(dir, "block.yml", "%YAML:1.0\n" + block),
+        writeFile(dir, "deep.xml", "<?xml version=\"1.0\"?>\n<opencv_storage>" + repeat("<a>", 100000) + "</opencv_storage>"),
+    };
+    for (const std::string& path : files) {
+        const std::string intrinsics = errorOf([&] { lumis::readCameraIntrinsics(path); });
+        EXPECT_TRUE(contains(intrinsics, path) && contains(intrinsics, "kMaxCalibrationNesting")) << intrinsics;
+        const std::string fisheye = errorOf([&] { lumis::readDualFisheyeCalibration(path); });
+        EXPECT_TRUE(contains(fisheye, path) && contains(fisheye, "kMaxCalibrationNesting")) << fisheye;
+    }
+}
+
+TEST(HostileCalibration, OversizedAndSpecialFilesAreRefused)
+{
+    lumis::test::TempDir dir;
+    const std::string big = writeFile(dir, "big.yml", "%YAML:1.0\n# " + std::string(lumis::kMaxCalibrationFileBytes, 'x') + "\n");
+    EXPECT_THROW(lumis::readCameraIntrinsics(big), lumis::Error);
+    EXPECT_THROW(lumis::readCameraIntrinsics(dir.path().string()), lumis::Error);
+    EXPECT_THROW(lumis::readDualFisheyeCalibration("/dev/zero"), lumis::Error);
+}
+
+TEST(HostileCalibration, RowsTimesColsDoesNotOverflow)
+{
+    lumis::test::TempDir dir;
+    // 65536 × 65537 overflows an int to 65536: the 65536-number list below used to pass.
+    const std::string path = writeFile(dir, "ros.yml", "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
+                                                       "camera_matrix:\n  rows: 65536\n  cols: 65537\n  data: [" +
+                                                           repeat("1, ", 65535) + "1]\n");
+    const std::string error = errorOf([&] { lumis::readCameraIntrinsics(path); });
+    EXPECT_TRUE(contains(error, "65536x65537")) << error;
+    const std::string negative = writeFile(dir, "neg.yml", "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
+                                                           "camera_matrix:\n  rows: -3\n  cols: -3\n  data: [1, 2, 3, 4, 5, 6, 7, 8, 9]\n");
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(negative); }), "at least 1"));
+}
+
+lumis::Frame mjpegFrame(const std::string& bytes, int width, int height)
+{
+    lumis::Frame frame;
+    frame.format = lumis::PixelFormat::Mjpeg;
+    frame.width = width;
+    frame.height = height;
+    frame.data = cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1);
+    std::copy(bytes.begin(), bytes.end(), frame.data.ptr<char>());
+    return frame;
+}
+
+TEST(HostileFrames, MjpegDeclaringAHugeImageIsRefusedBeforeDecoding)
+{
+    // SOI, SOF0 declaring 65535 × 65535 with 3 components, SOS, two bytes of scan, EOI.
+    const std::string jpeg = std::string("\xFF\xD8", 2) +
+                             std::string("\xFF\xC0\x00\x11\x08\xFF\xFF\xFF\xFF\x03\x01\x22\x00\x02\x11\x01\x03\x11\x01", 19) +
+                             std::string("\xFF\xDA\x00\x0C\x03\x01\x00\x02\x11\x03\x11\x00\x3F\x00", 14) +
+                             std::string("\x12\x34\xFF\xD9", 4);
+    cv::Mat rgb;
+    const std::string error = errorOf([&] { lumis::decodeToRgb8(mjpegFrame(jpeg, 64, 48), rgb); });
+    EXPECT_TRUE(contains(error, "65535x65535, not the negotiated 64x48")) << error;
+    // No start-of-frame at all.
+    const std::string no_frame = std::string("\xFF\xD8", 2) + std::string("\xFF\xDA\x00\x0C\x03\x01\x00\x02\x11\x03\x11\x00\x3F\x00", 14) +
+                                 std::string("\x12\x34\xFF\xD9", 4);
+    EXPECT_TRUE(contains(errorOf([&] { lumis::decodeToRgb8(mjpegFrame(no_frame, 64, 48), rgb); }), "start-of-frame"));
+    // Every truncation of the huge one is an Error too.
+    for (std::size_t n = 0; n < jpeg.size(); ++n)
+        EXPECT_THROW(lumis::decodeToRgb8(mjpegFrame(jpeg.substr(0, n) + std::string(n == 0 ? 1 : 0, '\0'), 64, 48), rgb),
+                     lumis::Error)
+            << n;
+}
+
+TEST(HostileFrames, YuyvOfTheWrongSizeIsAnError)
+{
+    lumis::Frame frame;
+    frame.format = lumis::PixelFormat::Yuyv;
+    frame.width = 64;
+    frame.height = 48;
+    frame.data = cv::Mat(47, 64, CV_8UC2, cv::Scalar(0, 0));
+    cv::Mat rgb;
+    EXPECT_THROW(lumis::decodeToRgb8(frame, rgb), lumis::Error);
+    frame.width = 63;
+    frame.data = cv::Mat(48, 63, CV_8UC2, cv::Scalar(0, 0));
+    EXPECT_THROW(lumis::decodeToRgb8(frame, rgb), lumis::Error);
+}
+
+} // namespace
