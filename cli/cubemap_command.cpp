@@ -113,12 +113,13 @@ int cubemapCommand(std::span<char* const> args)
     CubeMapBuilder builder;
     CubeMap cube;
     AtomicFileSet set("cube map");
+    // One build for all faces (the builder streams the panorama once), then one encode per face.
+    progress.show("building the faces (" + std::to_string(size) + "x" + std::to_string(size) + ")");
+    builder.build(pano, size, CubeMapFormat::Float, cube);
     for (int f = 0; f < kCubeFaces; ++f) {
-        progress.show("face " + std::to_string(f + 1) + "/" + std::to_string(kCubeFaces));
-        std::array<bool, kCubeFaces> only{};
-        only[static_cast<std::size_t>(f)] = true;
-        builder.buildFaces(pano, size, CubeMapFormat::Float, only, cube);
-        set.add(files[static_cast<std::size_t>(f)], encodeLinearImage(files[static_cast<std::size_t>(f)], cube.faces[static_cast<std::size_t>(f)]));
+        progress.show("encoding face " + std::to_string(f + 1) + "/" + std::to_string(kCubeFaces));
+        const auto face = static_cast<std::size_t>(f);
+        set.add(files[face], encodeLinearImage(files[face], cube.faces[face]));
     }
     if (cross) {
         progress.show("cross");
@@ -134,7 +135,7 @@ int cubemapCommand(std::span<char* const> args)
             set.add(files[kCubeFaces + 1], encodeLinearImage(files[kCubeFaces + 1], white > 0.0f ? cv::Mat(image / white) : image));
         }
     }
-    progress.show("writing");
+    progress.show("writing " + std::to_string(files.size()) + " files");
     set.commit();
     progress.done();
     for (const std::string& file : files)

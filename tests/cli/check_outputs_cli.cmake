@@ -81,7 +81,7 @@ expect_exit(1 "/dev/full" ${LUMIS} cubemap ${DATA}/panoramas/seam_lamp.png --siz
 # Progress: on a terminal (script gives the command a pty), never when stderr is a pipe.
 execute_process(COMMAND script -qec "${LUMIS} cubemap ${DATA}/panoramas/seam_lamp.png --size 64 --out ${OUT}/cube_tty" /dev/null
                 RESULT_VARIABLE rc OUTPUT_VARIABLE tty_out)
-string(FIND "${tty_out}" "cubemap: face 6/6" at)
+string(FIND "${tty_out}" "cubemap: encoding face 6/6" at)
 if(NOT rc EQUAL 0 OR at LESS 0)
   message(FATAL_ERROR "cubemap on a terminal should show its progress (rc ${rc}):\n${tty_out}")
 endif()
