@@ -6,10 +6,13 @@ find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json REQUIRED)
 pkg_check_modules(STB REQUIRED stb)
 
-# Debian's OSG gives variables, not targets: one interface target for all of lumis.
+# Debian's OSG gives variables, not targets: one interface target for all of lumis. Installed,
+# it names lumis::OpenSceneGraph, which lumisConfig.cmake makes from the consumer's own
+# find_dependency(OpenSceneGraph), so the package holds no absolute path of this machine.
 add_library(lumis_osg INTERFACE)
-target_include_directories(lumis_osg SYSTEM INTERFACE ${OPENSCENEGRAPH_INCLUDE_DIRS})
-target_link_libraries(lumis_osg INTERFACE ${OPENSCENEGRAPH_LIBRARIES} OpenGL::GL)
+target_include_directories(lumis_osg SYSTEM INTERFACE "$<BUILD_INTERFACE:${OPENSCENEGRAPH_INCLUDE_DIRS}>")
+target_link_libraries(lumis_osg INTERFACE "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LIBRARIES}>"
+                      "$<INSTALL_INTERFACE:lumis::OpenSceneGraph>" OpenGL::GL)
 
 add_library(lumis_scene
   render/headless_context.cpp
@@ -30,6 +33,7 @@ add_library(lumis_scene
   nodes/real_scene_mesh.cpp
   composite/ar_compositor.cpp
   ar/ar_scene.cpp
+  ar/json_checks.cpp
   live/live_ar_scene.cpp
 )
 add_library(lumis::scene ALIAS lumis_scene)

@@ -1,6 +1,6 @@
 // The AR sample end to end: samples/ar_room/scene.json rendered by lumis against the frame an
-// independent path tracer rendered of the same room with the same object (data/ar/), and the
-// scene-file errors.
+// independent path tracer rendered of the same room with the same object (data/ar/). The
+// scene-file errors are in test_ar_scene_errors.cpp.
 #include "core/error.hpp"
 #include "core/image/image_io.hpp"
 #include "scene/ar/ar_scene.hpp"
@@ -11,8 +11,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 namespace {
 
@@ -82,31 +80,6 @@ TEST(ArScene, RendersThePathTracedRoomsObjectAndShadow)
     RecordProperty("frame_mean_abs_difference", std::to_string(cv::mean(diff)[0] / mean_frame));
     EXPECT_LT(object_error, 0.25);
     EXPECT_LT(shadow_error, 0.6); // measured 0.53: our umbra is too dark (see docs/rendering.md)
-}
-
-TEST(ArScene, SceneFileErrorsNameTheFileAndThePath)
-{
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lumis_scene_errors";
-    std::filesystem::create_directories(dir);
-    const auto what = [&](const std::string& json) {
-        const std::string file = (dir / "s.json").string();
-        std::ofstream(file) << json;
-        try {
-            lumis::loadArScene(file, kMaterials);
-        } catch (const lumis::Error& e) {
-            return std::string(e.what());
-        }
-        return std::string();
-    };
-    EXPECT_NE(what("{").find("not valid JSON"), std::string::npos);
-    EXPECT_NE(what("{}").find("$.camera: missing"), std::string::npos);
-    EXPECT_NE(what(R"({"camera": {"width": 10, "height": 10, "fx": 1, "fy": 1, "cx": 5, "cy": 5, "R": [[1,0,0],[0,1,0],[0,0,1]], "t": [0,0]}})")
-                  .find("$.camera.t: expected [x, y, z]"),
-              std::string::npos);
-    EXPECT_NE(what(R"({"camera": {"width": 10, "height": 10, "fx": 1, "fy": 1, "cx": 5, "cy": 5, "R": [[1,0,0],[0,1,0],[0,0,1]], "t": [0,0,0]}, "frame": "nope.png"})")
-                  .find("$.frame: file"),
-              std::string::npos);
-    std::filesystem::remove_all(dir);
 }
 
 } // namespace

@@ -59,6 +59,16 @@ struct RejectedLight {
     std::string detail;     // the numbers behind the decision, e.g. "DoLP 0.41 > 0.03"
 };
 
+// Whether an estimate can be trusted yet (as ARCore's LightEstimate.State). A one-shot detection
+// is Ok; the live pipeline reports NotReady until its light filter could confirm a light
+// (docs/live.md): the lights are then the raw detections of the frame.
+enum class EstimateState {
+    Ok,       // the estimate of this frame (filtered, when the filter is on)
+    NotReady, // no 360° frame yet, or the filter has not confirmed a light yet: raw detections
+};
+
+inline const char* toString(EstimateState state) { return state == EstimateState::Ok ? "ok" : "not_ready"; }
+
 struct LightEstimate {
     std::vector<Light> lights;       // strongest first (by irradiance)
     std::vector<RejectedLight> rejected; // candidates that are not lights, and why (sphere mode)
@@ -72,6 +82,8 @@ struct LightEstimate {
     long long saturated_values = 0;  // values past FLT_MAX (finite input near it): stored as FLT_MAX
     int candidates = 0;              // regions measured before the contrast/shape/power/merge rules
     double time_ms = 0;              // wall time of the whole detection
+    EstimateState state = EstimateState::Ok;
+    double timestamp_s = 0;          // capture time of the frame it was estimated from (0: a still)
 
     // Order-2 radiance SH of the whole map, and of the map with the reported lights removed
     // (their pixels replaced by the background around them): a renderer that adds the lights

@@ -4,7 +4,10 @@
 #include "core/environment/spherical_harmonics.hpp"
 #include "core/error.hpp"
 
+#include <glm/geometric.hpp>
+
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -72,6 +75,7 @@ FramePipeline::FramePipeline(FramePipelineOptions options)
     if (options_.dual_fisheye)
         stitcher_ = std::make_unique<DualFisheyeStitcher>(*options_.dual_fisheye, options_.stitched_width);
     last_run_.fill(std::numeric_limits<long long>::min() / 2);
+    out_.lights.state = EstimateState::NotReady; // no 360° frame yet
 }
 
 FramePipeline::~FramePipeline() = default;
@@ -150,6 +154,8 @@ const FrameOutputs& FramePipeline::process(const Frame* panorama_frame, const Fr
             runPanoramaStages(due);
         runPrefilter(due);
     }
+    if (out_.lights_updated)
+        out_.lights.timestamp_s = out_.timestamp_s; // the capture time of the frame it stands for
     if (!cube_.empty())
         out_.cube_map = &cube_;
     if (ar_frame) {
@@ -231,6 +237,7 @@ void FramePipeline::runPanoramaStages(Due& due)
             filterLights(last_detection_);
         } else {
             out_.lights = last_detection_;
+            out_.lights.state = EstimateState::Ok;
             out_.light_ids.clear();
             for (std::size_t k = 0; k < out_.lights.lights.size(); ++k)
                 out_.light_ids.push_back(static_cast<int>(k));
@@ -264,11 +271,35 @@ void FramePipeline::runPanoramaStages(Due& due)
 
 void FramePipeline::filterLights(const LightEstimate& detections)
 {
-    light_tracker_.update(detections, frames_);
+    const std::vector<TrackedLight>& tracks = light_tracker_.update(detections, frames_);
+    ++filter_updates_;
+    const ReportedLights& reported = light_tracker_.reportedLights();
+    // Ready once a light was confirmed, or once the filter has had enough updates to confirm one
+    // (a room without lights is then known to have none).
+    filter_ready_ = filter_ready_ || !reported.lights.empty() || filter_updates_ >= options_.light_filter.confirm_frames;
     out_.lights = detections;
-    out_.lights.lights = light_tracker_.reportedLights().lights;
-    out_.light_ids = light_tracker_.reportedLights().ids;
     out_.lights_updated = true;
+    if (filter_ready_) {
+        out_.lights.lights = reported.lights;
+        out_.light_ids = reported.ids;
+        out_.lights.state = EstimateState::Ok;
+        return;
+    }
+    // Not ready: the raw detections, so the first frames are lit, each with the id of the track
+    // it started (the id it keeps once confirmed); −1 for one the filter skipped as invalid.
+    out_.lights.state = EstimateState::NotReady;
+    out_.light_ids.assign(out_.lights.lights.size(), -1);
+    for (std::size_t k = 0; k < out_.lights.lights.size(); ++k) {
+        const glm::dvec3 d = out_.lights.lights[k].direction;
+        const double length = glm::length(d);
+        if (!(length > 0.0) || !std::isfinite(length))
+            continue;
+        for (const TrackedLight& t : tracks)
+            if (t.last_seen_frame == frames_ && t.frames_missed == 0 && glm::dot(t.measured_direction, d / length) > 1.0 - 1e-12) {
+                out_.light_ids[k] = t.id;
+                break;
+            }
+    }
 }
 
 // The prefilter follows the cube: it runs when the cube changed since its last run, whether or

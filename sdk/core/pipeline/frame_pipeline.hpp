@@ -59,8 +59,15 @@ struct FrameOutputs {
     const Panorama* panorama = nullptr;  // the linear 360° map, when it was decoded this frame
     LightEstimate lights;                // filtered when the filter is on (strongest first); on a
                                          // frame kept as unchanged the filter runs on the last
-                                         // detections, so lights_updated can be true then
-    std::vector<int> light_ids;          // stable id of each entry of lights.lights
+                                         // detections, so lights_updated can be true then.
+                                         // lights.state: NotReady before the first 360° frame and
+                                         // while the filter has confirmed no light yet and had
+                                         // fewer than confirm_frames updates: lights are then the
+                                         // raw detections (the first frames are lit); Ok after.
+                                         // lights.timestamp_s: the capture time of the frame the
+                                         // estimate was last updated for.
+    std::vector<int> light_ids;          // stable id of each entry of lights.lights (while NotReady:
+                                         // the id its track keeps once confirmed)
     bool lights_updated = false;
     SphericalHarmonics sh;               // ambient SH (lights removed) or the full map's SH
     bool sh_updated = false;
@@ -124,6 +131,8 @@ private:
     LightTracker light_tracker_;
     LightEstimate last_detection_; // raw, as detected on the last run
     bool has_detection_ = false;
+    long long filter_updates_ = 0; // light filter updates so far
+    bool filter_ready_ = false;    // a light was confirmed, or confirm_frames updates have run
     CubeMapUpdater cube_updater_;
     CubeMap cube_;
     SpecularPrefilter prefilter_;

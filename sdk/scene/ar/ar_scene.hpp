@@ -8,11 +8,21 @@
 #include <glm/vec3.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 namespace lumis {
+
+// Limits on a scene file (docs/reliability.md): larger input is refused with an Error, never
+// allocated. A scene file is a page of JSON; its camera is what the renderer allocates (three
+// float RGB buffers and a depth buffer per pass: ~230 bytes a pixel in all).
+inline constexpr std::uintmax_t kMaxArSceneFileBytes = 4u << 20; // 4 MiB of JSON
+inline constexpr int kMaxArSceneJsonDepth = 32;                  // nested arrays/objects
+inline constexpr int kMaxArSceneObjects = 256;                   // each loads a glTF model
+inline constexpr int kMaxArCameraSide = 8192;                    // camera width and height, pixels
+inline constexpr long long kMaxArCameraPixels = 32ll << 20;      // width × height (~7.5 GB at 16384²)
 
 struct SceneObject {
     std::string model;                  // glTF path (resolved)
@@ -37,8 +47,18 @@ struct ArScene {
     std::string materials;              // material folder (default: the SDK's materials/)
 };
 
-// Reads and checks a scene file. Throws lumis::Error naming the file and the JSON path.
-ArScene loadArScene(const std::string& path, const std::string& default_materials);
+struct ArSceneLoadOptions {
+    // Asset paths (models, frame, panorama, materials folder) must lie inside the scene file's
+    // folder: absolute paths and paths that climb out of it with ".." are refused, so a scene
+    // from elsewhere reads nothing else on the machine. True accepts any path.
+    bool allow_assets_outside_scene_folder = false;
+};
+
+// Reads and checks a scene file. Throws lumis::Error naming the file and the JSON path for
+// anything wrong: not a regular file, over the limits above, invalid JSON, a missing or
+// mistyped value, an unknown key (with the nearest known one), an asset that is missing, not a
+// regular file, or outside the scene's folder.
+ArScene loadArScene(const std::string& path, const std::string& default_materials, const ArSceneLoadOptions& options = {});
 
 struct ArRenderTiming {
     double estimate_ms = 0, environment_ms = 0, upload_ms = 0, draw_ms = 0, readback_ms = 0, composite_ms = 0;
@@ -51,7 +71,11 @@ struct ArRenderResult {
     ArRenderTiming timing;
 };
 
-// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics).
+// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics). The
+// frame must have the camera's size, or its aspect ratio within kMaxFrameAspectMismatch (it is
+// then scaled to the camera's size, which the intrinsics refer to); any other frame is refused
+// with an Error naming both sizes rather than drawn squeezed.
+inline constexpr double kMaxFrameAspectMismatch = 0.01; // relative
 ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
 
 } // namespace lumis
