@@ -77,3 +77,9 @@ if(LUMIS_BUILD_SCENE)
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedding -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_embedding.cmake)
   set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT 600)
 endif()
+
+# Every file the documents name exists (docs/*.md, README.md, data/README.shared.md).
+find_program(LUMIS_PYTHON3 python3)
+if(LUMIS_PYTHON3)
+  add_test(NAME docs.links COMMAND ${LUMIS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_doc_links.py ${PROJECT_SOURCE_DIR})
+endif()
