@@ -8,7 +8,8 @@ program's path (`bench/geometry_report`) passes when its source (`bench/geometry
 exists. A bare document name (`DESIGN.md`), and in data/README.shared.md any bare data file name
 (`suzanne.glb`), must exist somewhere in the repository. Not checked: URLs, anchors (#...), fenced code blocks, and code
 spans that are not file names (commands, placeholders with <...> or *, options). In fenced
-blocks (commands) every input under data/ or samples/ must exist.
+blocks (commands) every input under data/ or samples/ must exist. And no table may be split by a
+blank line (the rows after it would render as a paragraph).
 Usage: check_doc_links.py REPO_ROOT   (exit 1, listing every missing file, when one is missing)
 """
 import re
@@ -78,6 +79,17 @@ def exists(path: Path) -> bool:
     return path.parent.is_dir() and any(path.parent.glob(path.name + ".*"))
 
 
+def broken_tables(text: str):
+    """Table rows after a blank line that continue the table above without a header of their own:
+    markdown ends a table at a blank line, so those rows render as a stray paragraph."""
+    lines = text.split("\n")
+    for i in range(2, len(lines)):
+        if lines[i].startswith("|") and not lines[i - 1].strip() and lines[i - 2].startswith("|"):
+            separator = i + 1 < len(lines) and re.match(r"^\|\s*:?-{3,}", lines[i + 1])
+            if not separator:
+                yield i + 1, lines[i][:60]
+
+
 def main() -> int:
     root = Path(sys.argv[1]).resolve() if len(sys.argv) > 1 else Path(__file__).resolve().parents[2]
     missing = []
@@ -85,6 +97,9 @@ def main() -> int:
     names = repository_names(root)
     for doc in documents(root):
         text = doc.read_text(encoding="utf-8")
+        for line_number, row in broken_tables(re.sub(r"```.*?```", lambda m: "\n" * m.group(0).count("\n"), text, flags=re.S)):
+            checked += 1
+            missing.append(f"{doc.relative_to(root)}:{line_number}: a blank line splits the table above from '{row}…'")
         # Fenced code blocks are commands and output: only the inputs they read from the
         # repository's data/ and samples/ must exist (an example's outputs need not).
         for block in re.findall(r"```.*?```", text, flags=re.S):
