@@ -226,11 +226,11 @@ TEST(MeshCompare, PlaneAgainstKnownHeightsIsExactOverFacesEdgesAndVertices)
 TEST(MeshCompare, IdenticalMeshesMeasureZero)
 {
     for (const Mesh& m : {plane(8), icosphere(3)}) {
-        const lumis::MeshComparison c = lumis::compareMeshes(m, m, {20000, 9});
+        const lumis::MeshComparison c = lumis::compareMeshes(m, m, {20000, 9, {}});
         EXPECT_LT(c.chamfer, 1e-15);
         EXPECT_LT(c.hausdorff, 1e-14);
         EXPECT_LT(c.signed_to_truth.rmse, 1e-14);
-        const lumis::MeshComparison v = lumis::compareMeshes(m, m, {0, 1}); // vertices only
+        const lumis::MeshComparison v = lumis::compareMeshes(m, m, {0, 1, {}}); // vertices only
         EXPECT_LT(v.hausdorff, 1e-15);
     }
 }
@@ -238,13 +238,13 @@ TEST(MeshCompare, IdenticalMeshesMeasureZero)
 TEST(MeshCompare, OffsetAlongTheNormalMeasuresTheOffset)
 {
     const double offset = 0.01;
-    const lumis::MeshComparison p = lumis::compareMeshes(plane(8, offset), plane(8), {20000, 3});
+    const lumis::MeshComparison p = lumis::compareMeshes(plane(8, offset), plane(8), {20000, 3, {}});
     EXPECT_NEAR(p.chamfer, offset, 1e-13); // sampled z = 0.01 up to barycentric rounding
     EXPECT_NEAR(p.hausdorff, offset, 1e-13);
     EXPECT_NEAR(p.signed_to_truth.mean, offset, 1e-13); // above = outside: positive
     EXPECT_NEAR(p.signed_to_truth.median, offset, 1e-13);
     EXPECT_LT(p.signed_to_truth.stdev, 1e-13);
-    const lumis::MeshComparison below = lumis::compareMeshes(plane(8, -offset), plane(8), {5000, 3});
+    const lumis::MeshComparison below = lumis::compareMeshes(plane(8, -offset), plane(8), {5000, 3, {}});
     EXPECT_NEAR(below.signed_to_truth.mean, -offset, 1e-13);
 
     // Sphere grown by the offset: each face moves by offset × its plane distance (1 − sagitta..1).
@@ -253,7 +253,7 @@ TEST(MeshCompare, OffsetAlongTheNormalMeasuresTheOffset)
     for (auto& v : grown.vertices)
         v *= 1 + offset;
     const double sag = sagitta(truth);
-    const lumis::MeshComparison s = lumis::compareMeshes(grown, truth, {20000, 4});
+    const lumis::MeshComparison s = lumis::compareMeshes(grown, truth, {20000, 4, {}});
     EXPECT_NEAR(s.chamfer, offset, offset * sag + 1e-12);
     EXPECT_NEAR(s.signed_to_truth.mean, offset, offset * sag + 1e-12);
     EXPECT_NEAR(s.hausdorff, offset, offset * sag + 1e-12);

@@ -185,13 +185,15 @@ TEST(PointCloud, BadFilesNameTheFileAndTheProblem)
         {"no_vertex.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n", "no 'vertex' element"},
         {"no_z.ply", head + "end_header\n1 2\n3 4\n", "no property 'z'"},
         {"list_x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\n"
-                       "property float z\nend_header\n",
+                       "property float z\nend_header\n1 5 2 3\n",
          "'x' is a list"},
-        {"short_ascii.ply", head + "property float z\nend_header\n1 2 3\n", "truncated data: element 'vertex' ends after 1 of 2"},
+        {"short_ascii.ply", head + "property float z\nend_header\n1 2 3\n", "element 'vertex' declares 2 items of at least 6 bytes"},
+        {"short_ascii_long.ply", head + "property float z\nend_header\n1.000000 2.000000 3.000000\n",
+         "truncated data: element 'vertex' ends after 1 of 2"},
         {"bad_value.ply", head + "property float z\nend_header\n1 2 3\n1 two 3\n", "line 9: bad or missing value for vertex property 'y'"},
         {"short_binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
                              "property float y\nproperty float z\nend_header\n" + std::string(20, '\0'),
-         "truncated data: element 'vertex' ends after 1 of 2"},
+         "declares 2 items of at least 12 bytes, more than the 20 bytes left"},
         {"four.xyz", "# comment\n1 2 3\n\n1 2 3 4\n", "line 4: expected 3"},
         {"mixed.xyz", "1 2 3\n1 2 3 0 0 1\n", "line 2: 6 numbers, earlier lines had 3"},
         {"word.xyz", "1 2 3\n1 x 3\n", "line 2: 'x' is not a number"},
@@ -202,7 +204,7 @@ TEST(PointCloud, BadFilesNameTheFileAndTheProblem)
         SCOPED_TRACE(c.name);
         expectError(dir.file(c.name), c.what);
     }
-    expectError(dir.file("missing.ply"), "cannot open");
+    expectError(dir.file("missing.ply"), "no such file");
     EXPECT_THROW(lumis::writePointCloud(dir.file("c.pcd"), sampleCloud()), lumis::Error);
     lumis::PointCloud bad = sampleCloud();
     bad.normals.pop_back();

@@ -1,4 +1,5 @@
-// Mesh files through OpenMesh's readers and writers; lumis::Error names the file on failure.
+// Mesh files through OpenMesh's writers; lumis::Error names the file on failure. Reading is lumis'
+// own (mesh_read.cpp): OpenMesh's readers trust the headers they parse.
 #include "core/geometry/mesh.hpp"
 
 #include "core/error.hpp"
@@ -23,32 +24,6 @@ std::string extensionOf(const std::string& path)
 }
 
 } // namespace
-
-Mesh readMesh(const std::string& path)
-{
-    const std::string ext = extensionOf(path);
-    if (ext != ".off" && ext != ".ply" && ext != ".obj")
-        throw Error("readMesh: " + path + ": unsupported extension '" + ext + "' (use .off, .ply or .obj)");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error("readMesh: " + path + ": no such file");
-    if (std::filesystem::file_size(path, ec) == 0)
-        throw Error("readMesh: " + path + ": the file is empty");
-    OpenTriMesh om;
-    om.request_vertex_normals();
-    OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal;
-    if (!OpenMesh::IO::read_mesh(om, path, opt))
-        throw Error("readMesh: " + path + ": not a readable " + ext.substr(1) + " mesh (bad header or truncated data)");
-    if (om.n_vertices() == 0)
-        throw Error("readMesh: " + path + ": the mesh has no vertices");
-    if (!opt.vertex_has_normal())
-        om.release_vertex_normals();
-    Mesh mesh = fromOpenMesh(om);
-    for (const auto& v : mesh.vertices)
-        if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-            throw Error("readMesh: " + path + ": a vertex has a NaN or infinite coordinate");
-    return mesh;
-}
 
 void writeMesh(const std::string& path, const Mesh& mesh)
 {

@@ -7,6 +7,7 @@
 #include "core/geometry/plane_detection.hpp"
 
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limits.hpp"
 
 #include <glm/geometric.hpp>
 #include <opencv2/core.hpp>
@@ -142,8 +143,9 @@ std::vector<int> largestCluster(const std::vector<glm::dvec3>& pts, const std::v
     auto bin = [&](double cell) {
         cell_of.clear(), cells.clear(), cell_count.clear();
         for (std::size_t k = 0; k < idx.size(); ++k) {
-            const long long cx = static_cast<long long>(std::floor((q[k].x - lo.x) / cell));
-            const long long cy = static_cast<long long>(std::floor((q[k].y - lo.y) / cell));
+            // Clamped: a tiny cluster_cell must not overflow the cast (far cells merely merge).
+            const long long cx = static_cast<long long>(std::clamp(std::floor((q[k].x - lo.x) / cell), 0.0, 1e15));
+            const long long cy = static_cast<long long>(std::clamp(std::floor((q[k].y - lo.y) / cell), 0.0, 1e15));
             const auto [it, added] = cell_of.emplace(key(cx, cy), static_cast<int>(cells.size()));
             if (added) cells.emplace_back(cx, cy), cell_count.push_back(0);
             point_cell[k] = it->second;
@@ -314,6 +316,74 @@ Plane buildPlane(const std::optional<Model>& fixed, const glm::dvec3& mean, cons
 
 } // namespace
 
+namespace {
+
+// The same plane seen from the other side: X stays, Y and Z turn, the polygon is mirrored (and
+// reversed, so it stays counter-clockwise).
+void flipPlane(Plane& p, double angle_tolerance_deg)
+{
+    p.normal = -p.normal;
+    p.offset = -p.offset;
+    p.orientation = glm::dmat3(p.orientation[0], -p.orientation[1], -p.orientation[2]);
+    for (glm::dvec2& v : p.polygon) v.y = -v.y;
+    std::reverse(p.polygon.begin(), p.polygon.end());
+    std::reverse(p.polygon_world.begin(), p.polygon_world.end());
+    p.type = classifyPlane(p.normal, angle_tolerance_deg);
+}
+
+double heightOf(const Plane& p) { return p.centre.z; }
+
+void assignRoles(std::vector<Plane>& planes, const PointCloud& cloud, const std::vector<int>& usable,
+                 const PlaneDetectionOptions& options)
+{
+    std::vector<Plane*> horizontal;
+    double largest = 0.0;
+    for (Plane& p : planes) {
+        p.role = p.type == PlaneType::Vertical ? PlaneRole::Wall : PlaneRole::Other;
+        if (p.type == PlaneType::HorizontalUp || p.type == PlaneType::HorizontalDown) {
+            horizontal.push_back(&p);
+            largest = std::max(largest, p.extent.x * p.extent.y);
+        }
+    }
+    // The floor: the lowest large horizontal plane; with a sensor, one seen from above.
+    Plane* floor = nullptr;
+    for (Plane* p : horizontal)
+        if (p->extent.x * p->extent.y >= kLargePlaneFraction * largest &&
+            (!cloud.sensor_known || p->type == PlaneType::HorizontalUp) && (!floor || heightOf(*p) < heightOf(*floor)))
+            floor = p;
+    if (!floor) { // seen from below only: ceilings (or undersides)
+        for (Plane* p : horizontal) p->role = PlaneRole::Ceiling;
+        return;
+    }
+    floor->role = PlaneRole::Floor;
+    const double floor_area = floor->extent.x * floor->extent.y;
+    const double floor_z = heightOf(*floor);
+    // Without a sensor, the ceiling candidate is the highest horizontal plane.
+    Plane* highest = nullptr;
+    for (Plane* p : horizontal)
+        if (p != floor && (!highest || heightOf(*p) > heightOf(*highest))) highest = p;
+    for (Plane* p : horizontal) {
+        if (p == floor) continue;
+        const double above = heightOf(*p) - floor_z;
+        if (above <= options.distance_threshold) continue; // level with or below the floor: Other
+        if (cloud.sensor_known) {
+            p->role = p->type == PlaneType::HorizontalDown && above >= kMinCeilingHeight ? PlaneRole::Ceiling : PlaneRole::Table;
+            continue;
+        }
+        bool ceiling = p == highest && above >= kMinCeilingHeight && p->extent.x * p->extent.y >= kLargePlaneFraction * floor_area;
+        if (ceiling) { // at the top of the cloud: at most 1 % of the points above it
+            const double top = heightOf(*p) + 2.0 * options.distance_threshold;
+            std::size_t over = 0;
+            for (const int i : usable) over += cloud.points[static_cast<std::size_t>(i)].z > top ? 1 : 0;
+            ceiling = static_cast<double>(over) <= 0.01 * static_cast<double>(usable.size());
+        }
+        p->role = ceiling ? PlaneRole::Ceiling : PlaneRole::Table;
+        if (ceiling && p->type == PlaneType::HorizontalUp) flipPlane(*p, options.angle_tolerance_deg);
+    }
+}
+
+} // namespace
+
 Plane planeFromStatistics(const glm::dvec3& mean, const glm::dmat3& covariance, int inliers, const glm::dvec3& facing,
                           const std::vector<glm::dvec3>& points, double angle_tolerance_deg)
 {
@@ -327,11 +397,12 @@ std::vector<Plane> detectPlanes(const PointCloud& cloud, const PlaneDetectionOpt
     std::vector<int> remaining;
     glm::dvec3 centroid(0.0);
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (std::isfinite(pts[i].x) && std::isfinite(pts[i].y) && std::isfinite(pts[i].z)) {
+        if (usablePoint(pts[i])) {
             remaining.push_back(static_cast<int>(i));
             centroid += pts[i];
         }
     if (!remaining.empty()) centroid /= static_cast<double>(remaining.size());
+    const std::vector<int> remaining_all = remaining;
     std::mt19937_64 rng(options.seed);
     std::vector<Plane> planes;
     std::vector<char> taken(pts.size(), 0);
@@ -362,10 +433,15 @@ std::vector<Plane> detectPlanes(const PointCloud& cloud, const PlaneDetectionOpt
             for (const int i : inl) taken[static_cast<std::size_t>(i)] = 1;
         } else {
             failures = 0;
-            // Face the sensor; when it lies on the plane, the cloud's centroid; else up.
+            // Face the sensor; when it lies on the plane, the cloud's centroid; else up. Without a
+            // sensor, horizontal planes face up (assignRoles turns the ceiling down).
             const Model fitted = options.refit ? modelOf(s) : model;
             glm::dvec3 facing(0.0, 0.0, 1.0);
-            if (std::abs(glm::dot(fitted.n, cloud.sensor) - fitted.d) > options.distance_threshold)
+            const bool horizontal = classifyPlane(fitted.n, options.angle_tolerance_deg) == PlaneType::HorizontalUp ||
+                                    classifyPlane(fitted.n, options.angle_tolerance_deg) == PlaneType::HorizontalDown;
+            if (!cloud.sensor_known && horizontal)
+                facing = glm::dvec3(0.0, 0.0, 1.0);
+            else if (cloud.sensor_known && std::abs(glm::dot(fitted.n, cloud.sensor) - fitted.d) > options.distance_threshold)
                 facing = cloud.sensor - s.mean;
             else if (std::abs(glm::dot(fitted.n, centroid) - fitted.d) > options.distance_threshold)
                 facing = centroid - s.mean;
@@ -387,6 +463,7 @@ std::vector<Plane> detectPlanes(const PointCloud& cloud, const PlaneDetectionOpt
         std::erase_if(remaining, [&](int i) { return taken[static_cast<std::size_t>(i)] != 0; });
     }
     std::stable_sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) { return a.inliers > b.inliers; });
+    assignRoles(planes, cloud, remaining_all, options);
     return planes;
 }
 

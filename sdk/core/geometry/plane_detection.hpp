@@ -20,6 +20,22 @@ enum class PlaneType {
     Other
 };
 
+// What a plane is in the room. With a sensor position (PointCloud::sensor_known) normals face the
+// sensor, so a horizontal plane seen from below is a ceiling (or an underside). Without one, which
+// side a plane was seen from is unknown, and roles come from heights alone: the lowest large
+// horizontal plane is the floor (normal up); a horizontal plane is the ceiling (normal down) only
+// when it is at least kMinCeilingHeight above the floor, at the top of the cloud and as large as a
+// quarter of the floor; every other horizontal plane above the floor is a Table (normal up).
+enum class PlaneRole {
+    Floor,
+    Ceiling,
+    Table, // a horizontal surface above the floor that is not the ceiling: table, desk, shelf, seat
+    Wall,
+    Other  // sloped, or a horizontal patch below the floor
+};
+inline constexpr double kMinCeilingHeight = 2.0;  // metres above the floor, for a ceiling without a sensor
+inline constexpr double kLargePlaneFraction = 0.25; // of the largest horizontal area: large enough to be a floor
+
 struct Plane {
     glm::dvec3 normal{0.0, 0.0, 1.0}; // unit; faces the sensor (up for a floor seen from above)
     double offset = 0.0;              // the plane is n·x = offset; signed distance = n·x − offset
@@ -29,6 +45,7 @@ struct Plane {
     std::vector<glm::dvec2> polygon;  // convex hull in local X/Y about the centre, counter-clockwise
     std::vector<glm::dvec3> polygon_world; // the same vertices in the world
     PlaneType type = PlaneType::Other;
+    PlaneRole role = PlaneRole::Other;
     int inliers = 0;
     double rms_distance = 0.0;        // RMS inlier distance to the plane, metres
     glm::dvec3 inlier_mean{0.0};      // statistics of the inliers, so planes can be merged
@@ -54,8 +71,9 @@ struct PlaneDetectionOptions {
     std::uint64_t seed = 1;           // deterministic RNG
 };
 
-// Finds up to max_planes planes, largest first. Non-finite points are ignored; empty, tiny,
-// collinear or duplicate inputs give no plane. Throws lumis::Error for invalid options.
+// Finds up to max_planes planes, largest first, with their roles. Non-finite points and points
+// beyond kMaxPointCoordinate are ignored; empty, tiny, collinear, coplanar-line or duplicate inputs
+// give no plane. Throws lumis::Error for invalid options.
 std::vector<Plane> detectPlanes(const PointCloud& cloud, const PlaneDetectionOptions& options = {});
 
 // Classifies a unit normal against Z up.

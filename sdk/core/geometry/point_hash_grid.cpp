@@ -1,6 +1,9 @@
-// Cells are keyed by 21 bits per axis relative to the bounding box corner; the cell size is
-// raised if needed so that every cell index fits.
+// Cells are keyed by 21 bits per axis of their index (masked: cells 2²¹ apart share a key, which
+// only adds candidates). Indices stay below 2·10¹⁸ since only points within kMaxPointCoordinate
+// are binned and the cell is at least 10⁻⁹ m.
 #include "core/geometry/point_hash_grid.hpp"
+
+#include "core/geometry/coordinate_limits.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -11,46 +14,70 @@
 namespace lumis {
 namespace {
 
-bool finite(const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+constexpr double kMinCell = 1e-9;
+
+// The box that holds the bulk of the points: 1st to 99th percentile per axis once there are enough
+// points for a percentile to mean something, else the whole box. Used for the cell size when the
+// whole box is more than 4 times larger (far outliers).
+void bulkBox(const std::vector<glm::dvec3>& points, const std::vector<int>& used, glm::dvec3& lo, glm::dvec3& hi)
+{
+    const std::size_t n = used.size();
+    std::vector<double> coord(n);
+    for (int a = 0; a < 3; ++a) {
+        for (std::size_t i = 0; i < n; ++i) coord[i] = points[static_cast<std::size_t>(used[i])][a];
+        const std::size_t cut = n >= 100 ? n / 100 : 0;
+        const auto low = coord.begin() + static_cast<long>(cut), high = coord.begin() + static_cast<long>(n - 1 - cut);
+        std::nth_element(coord.begin(), low, coord.end());
+        lo[a] = *low;
+        std::nth_element(coord.begin(), high, coord.end());
+        hi[a] = *high;
+    }
+}
 
 } // namespace
 
 PointHashGrid::PointHashGrid(const std::vector<glm::dvec3>& points, double cell_size) : points_(points)
 {
-    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-    std::size_t n = 0;
-    for (const auto& p : points)
-        if (finite(p)) {
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
-            ++n;
-        }
+    std::vector<int> used;
+    used.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (usablePoint(points[i])) used.push_back(static_cast<int>(i));
+    const std::size_t n = used.size();
     if (n == 0)
         return;
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const int i : used) {
+        lo = glm::min(lo, points[static_cast<std::size_t>(i)]);
+        hi = glm::max(hi, points[static_cast<std::size_t>(i)]);
+    }
+    glm::dvec3 bulk_lo(0.0), bulk_hi(0.0);
+    bulkBox(points, used, bulk_lo, bulk_hi);
+    auto largest = [](const glm::dvec3& v) { return std::max({v.x, v.y, v.z}); };
+    if (largest(hi - lo) > 4.0 * largest(bulk_hi - bulk_lo)) { // far outliers: size the cells by the bulk
+        lo = bulk_lo;
+        hi = bulk_hi;
+    }
     origin_ = lo;
     const glm::dvec3 e = hi - lo;
-    const double extent = std::max({e.x, e.y, e.z});
-    if (!(cell_size > 0.0)) {
+    if (!(cell_size > 0.0) || !std::isfinite(cell_size)) {
         // The spacing of n points spread over a line, a plane or a volume of the box: the largest
         // of the three is the one that matches how the points are really spread.
         const double dn = static_cast<double>(n);
+        const double extent = std::max({e.x, e.y, e.z});
         const double area = std::max({e.x * e.y, e.y * e.z, e.x * e.z});
-        cell_size = std::max({extent / dn, std::sqrt(area / dn), std::cbrt(e.x * e.y * e.z / dn)});
-        cell_size *= 2.0;
+        cell_size = 2.0 * std::max({extent / dn, std::sqrt(area / dn), std::cbrt(e.x * e.y * e.z / dn)});
     }
+    // As before issue 11: the occupancy rescale below only runs when the spacing estimate is 0
+    // (every point in one place or on one axis-aligned line); the normals' tuning depends on it.
     const bool automatic = !(cell_size > 0.0);
     std::vector<std::pair<std::uint64_t, int>> keyed;
     keyed.reserve(n);
     auto bin = [&](double size) {
-        cell_ = std::max({size, extent / 1.0e6, 1e-9});
+        cell_ = std::max(size, kMinCell);
         keyed.clear();
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            if (!finite(points[i]))
-                continue;
-            const glm::dvec3 c = glm::floor((points[i] - origin_) / cell_);
-            keyed.emplace_back(keyOf(static_cast<long long>(c.x), static_cast<long long>(c.y),
-                                     static_cast<long long>(c.z)),
-                               static_cast<int>(i));
+        for (const int i : used) {
+            const glm::dvec3 c = glm::floor((points[static_cast<std::size_t>(i)] - origin_) / cell_);
+            keyed.emplace_back(keyOf(static_cast<long long>(c.x), static_cast<long long>(c.y), static_cast<long long>(c.z)), i);
         }
         std::sort(keyed.begin(), keyed.end());
     };
@@ -66,13 +93,31 @@ PointHashGrid::PointHashGrid(const std::vector<glm::dvec3>& points, double cell_
         if (scale < 0.8 || scale > 1.25)
             bin(cell_ * scale);
     }
+    // Within a cell, points sorted by position, so coincident ones form runs that a query takes
+    // as one distance.
+    auto position_less = [&](const std::pair<std::uint64_t, int>& a, const std::pair<std::uint64_t, int>& b) {
+        if (a.first != b.first) return a.first < b.first;
+        const glm::dvec3 &p = points[static_cast<std::size_t>(a.second)], &q = points[static_cast<std::size_t>(b.second)];
+        if (p.x != q.x) return p.x < q.x;
+        if (p.y != q.y) return p.y < q.y;
+        if (p.z != q.z) return p.z < q.z;
+        return a.second < b.second;
+    };
+    std::sort(keyed.begin(), keyed.end(), position_less);
     sorted_.resize(keyed.size());
+    run_end_.resize(keyed.size());
     cells_.reserve(keyed.size() / 4 + 1);
     for (std::size_t i = 0; i < keyed.size(); ++i) {
         sorted_[i] = keyed[i].second;
         auto [it, added] = cells_.try_emplace(keyed[i].first, static_cast<int>(i), static_cast<int>(i) + 1);
         if (!added)
             it->second.second = static_cast<int>(i) + 1;
+    }
+    for (std::size_t i = keyed.size(); i-- > 0;) {
+        const bool same_as_next = i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first &&
+                                  points[static_cast<std::size_t>(keyed[i + 1].second)] ==
+                                      points[static_cast<std::size_t>(keyed[i].second)];
+        run_end_[i] = same_as_next ? run_end_[i + 1] : static_cast<int>(i) + 1;
     }
 }
 
@@ -83,35 +128,46 @@ std::uint64_t PointHashGrid::keyOf(long long i, long long j, long long k) const
            static_cast<std::uint64_t>(k & mask);
 }
 
-void PointHashGrid::nearest(const glm::dvec3& query, int k, std::vector<std::pair<double, int>>& out,
-                            int max_shells) const
+std::size_t PointHashGrid::nearest(const glm::dvec3& query, int k, std::vector<std::pair<double, int>>& out,
+                                   int max_shells) const
 {
     out.clear();
-    if (k <= 0 || cells_.empty() || !finite(query))
-        return;
+    if (k <= 0 || cells_.empty() || !usablePoint(query))
+        return 0;
     const glm::dvec3 rel = (query - origin_) / cell_;
     const glm::dvec3 cf = glm::floor(rel);
     const long long ci = static_cast<long long>(cf.x), cj = static_cast<long long>(cf.y),
                     ck = static_cast<long long>(cf.z);
     const auto ku = static_cast<std::size_t>(k);
+    std::size_t examined = 0;
     auto consider = [&](long long i, long long j, long long kk) {
-        if (i < 0 || j < 0 || kk < 0 || i >= (1LL << 21) || j >= (1LL << 21) || kk >= (1LL << 21))
-            return;
         const auto it = cells_.find(keyOf(i, j, kk));
         if (it == cells_.end())
             return;
-        for (int s = it->second.first; s < it->second.second; ++s) {
-            const int idx = sorted_[static_cast<std::size_t>(s)];
-            const glm::dvec3 d = points_[static_cast<std::size_t>(idx)] - query;
+        const int begin = it->second.first, end = it->second.second;
+        // An overfull cell is sampled evenly: at most kMaxPointsExaminedPerCell distances.
+        const int step = (end - begin + kMaxPointsExaminedPerCell - 1) / kMaxPointsExaminedPerCell;
+        for (int s = begin; s < end;) {
+            const int run_end = run_end_[static_cast<std::size_t>(s)];
+            const glm::dvec3 d = points_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(s)])] - query;
             const double d2 = glm::dot(d, d);
-            if (out.size() < ku) {
-                out.emplace_back(d2, idx);
-                std::push_heap(out.begin(), out.end());
-            } else if (d2 < out.front().first) {
-                std::pop_heap(out.begin(), out.end());
-                out.back() = {d2, idx};
-                std::push_heap(out.begin(), out.end());
+            ++examined;
+            // A run of coincident points: one distance, at most k of them kept.
+            const int last = std::min(run_end, s + k);
+            for (int r = s; r < last; ++r) {
+                const int idx = sorted_[static_cast<std::size_t>(r)];
+                if (out.size() < ku) {
+                    out.emplace_back(d2, idx);
+                    std::push_heap(out.begin(), out.end());
+                } else if (d2 < out.front().first) {
+                    std::pop_heap(out.begin(), out.end());
+                    out.back() = {d2, idx};
+                    std::push_heap(out.begin(), out.end());
+                } else {
+                    break;
+                }
             }
+            s = std::max(run_end, s + step);
         }
     };
     const glm::dvec3 frac = rel - cf; // position inside the centre cell, in cells
@@ -129,6 +185,7 @@ void PointHashGrid::nearest(const glm::dvec3& query, int k, std::vector<std::pai
             break;
     }
     std::sort_heap(out.begin(), out.end());
+    return examined;
 }
 
 } // namespace lumis

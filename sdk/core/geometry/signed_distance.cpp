@@ -3,12 +3,16 @@
 #include "core/geometry/signed_distance.hpp"
 
 #include "core/error.hpp"
+#include "core/geometry/coordinate_limits.hpp"
 
 #include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace lumis {
@@ -19,12 +23,26 @@ constexpr int kB = SparseSdf::kBlock;
 int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 int sampleIndex(const glm::ivec3& local) { return (local.z * kB + local.y) * kB + local.x; }
 
+std::string number(double v)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+}
+
+std::string box(const glm::dvec3& lo, const glm::dvec3& hi)
+{
+    return "(" + number(lo.x) + ", " + number(lo.y) + ", " + number(lo.z) + ") – (" + number(hi.x) + ", " +
+           number(hi.y) + ", " + number(hi.z) + ") m";
+}
+
 } // namespace
 
 SparseSdf::SparseSdf(double voxel_size) : voxel_(voxel_size)
 {
-    if (!(voxel_size > 0.0) || !std::isfinite(voxel_size))
-        throw Error("signed distance: voxel size must be positive, got " + std::to_string(voxel_size));
+    if (!(voxel_size > 0.0) || !(voxel_size <= kMaxVoxelSize))
+        throw Error("signed distance: the voxel size must lie in (0, " + number(kMaxVoxelSize) + "] m, got " +
+                    number(voxel_size));
 }
 
 std::int64_t SparseSdf::blockKey(const glm::ivec3& b)
@@ -81,6 +99,8 @@ void SparseSdf::set(const glm::ivec3& ijk, float distance, float weight)
     s.count = std::max(s.count, 1);
 }
 
+void SparseSdf::reserveBlocks(std::size_t count) { blocks_.reserve(count); }
+
 std::size_t SparseSdf::sampleCount() const
 {
     std::size_t n = 0;
@@ -97,25 +117,72 @@ SparseSdf buildSignedDistance(const PointCloud& cloud, const SdfOptions& options
     if (!cloud.points.empty() && cloud.normals.size() != cloud.points.size())
         throw Error("signed distance: the cloud needs one normal per point (" + std::to_string(cloud.points.size()) +
                     " points, " + std::to_string(cloud.normals.size()) + " normals); run computeNormals first");
+    if (!(options.band_voxels >= 0.5 && options.band_voxels <= 64.0))
+        throw Error("signed distance: band_voxels must lie in [0.5, 64], got " + number(options.band_voxels));
+    if (!(options.sigma_voxels > 0.0 && options.sigma_voxels <= 64.0))
+        throw Error("signed distance: sigma_voxels must lie in (0, 64], got " + number(options.sigma_voxels));
     const double voxel = options.voxel_size;
-    const double radius = std::max(0.5, options.band_voxels) * voxel;
-    const double sigma = std::max(0.1, options.sigma_voxels) * voxel;
+    // Everything below is in voxel units, so no huge or tiny voxel size overflows a product.
+    const double band = options.band_voxels;
+    const double sigma = std::max(0.1, options.sigma_voxels);
     const double inv2s2 = 1.0 / (2.0 * sigma * sigma);
+    // Which points take part, and their box (for the error that names it).
+    std::vector<char> use(cloud.points.size(), 0);
+    glm::dvec3 lo_box(std::numeric_limits<double>::max()), hi_box(-std::numeric_limits<double>::max());
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+        const glm::dvec3 p = cloud.points[i];
+        const double len = glm::length(cloud.normals[i]);
+        if (!usablePoint(p) || !std::isfinite(len) || std::abs(len - 1.0) > 1e-3) {
+            ++stats.points_skipped;
+            continue;
+        }
+        if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) / voxel > kMaxSdfVoxelIndex) {
+            ++stats.points_skipped;
+            ++stats.points_out_of_range;
+            continue;
+        }
+        use[i] = 1;
+        lo_box = glm::min(lo_box, p);
+        hi_box = glm::max(hi_box, p);
+        ++stats.points_used;
+    }
+    if (stats.points_out_of_range > stats.points_used)
+        throw Error("signed distance: " + std::to_string(stats.points_out_of_range) + " of " +
+                    std::to_string(stats.points_out_of_range + stats.points_used) + " points lie more than " +
+                    number(kMaxSdfVoxelIndex) + " voxels (of " + number(voxel) +
+                    " m) from the origin, beyond the grid's index range; use a larger voxel size or move the cloud "
+                    "near the origin");
+    // Every block a point's band box touches, counted before any is allocated (a superset of those
+    // the scatter creates): a voxel too fine for the cloud is refused here, not by std::bad_alloc.
+    {
+        std::unordered_set<std::int64_t> touched;
+        for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+            if (!use[i])
+                continue;
+            const glm::dvec3 p = cloud.points[i] / voxel;
+            const glm::ivec3 blo = SparseSdf::blockOf(glm::ivec3(glm::ceil(p - band)));
+            const glm::ivec3 bhi = SparseSdf::blockOf(glm::ivec3(glm::floor(p + band)));
+            for (int bz = blo.z; bz <= bhi.z; ++bz)
+                for (int by = blo.y; by <= bhi.y; ++by)
+                    for (int bx = blo.x; bx <= bhi.x; ++bx)
+                        touched.insert(SparseSdf::blockKey({bx, by, bz}));
+            if (touched.size() > kMaxSdfBlocks)
+                throw Error("signed distance: at a voxel size of " + number(voxel) + " m the band around the points in the box " +
+                            box(lo_box, hi_box) + " needs more than " + std::to_string(kMaxSdfBlocks) +
+                            " blocks of 8³ samples (kMaxSdfBlocks, ~1.8 GB); use a larger voxel size");
+        }
+        sdf.reserveBlocks(touched.size());
+    }
     // Sum of n along with w·d: the block sample temporarily holds Σ w·d in `distance` and
     // Σ w·n in a side array indexed like the blocks.
     std::unordered_map<std::int64_t, std::vector<glm::vec3>> normal_sums;
 
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-        const glm::dvec3 p = cloud.points[i];
-        const glm::dvec3 n = cloud.normals[i];
-        const double len = glm::length(n);
-        if (!std::isfinite(p.x + p.y + p.z) || !std::isfinite(len) || std::abs(len - 1.0) > 1e-3 ||
-            std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > 5.0e5 * voxel) { // beyond the packed index range
-            ++stats.points_skipped;
+        if (!use[i])
             continue;
-        }
-        ++stats.points_used;
-        const glm::ivec3 lo(glm::ceil((p - radius) / voxel)), hi(glm::floor((p + radius) / voxel));
+        const glm::dvec3 p = cloud.points[i] / voxel;
+        const glm::dvec3 n = cloud.normals[i];
+        const glm::ivec3 lo(glm::ceil(p - band)), hi(glm::floor(p + band));
         const glm::ivec3 blo = SparseSdf::blockOf(lo), bhi = SparseSdf::blockOf(hi);
         for (int bz = blo.z; bz <= bhi.z; ++bz)
             for (int by = blo.y; by <= bhi.y; ++by)
@@ -127,9 +194,9 @@ SparseSdf buildSignedDistance(const PointCloud& cloud, const SdfOptions& options
                     for (int z = from.z; z <= to.z; ++z)
                         for (int y = from.y; y <= to.y; ++y)
                             for (int x = from.x; x <= to.x; ++x) {
-                                const glm::dvec3 xp = glm::dvec3(x, y, z) * voxel - p;
+                                const glm::dvec3 xp = glm::dvec3(x, y, z) - p;
                                 const double d2 = glm::dot(xp, xp);
-                                if (d2 > radius * radius)
+                                if (d2 > band * band)
                                     continue;
                                 if (!block) {
                                     block = &sdf.block(b);
@@ -138,7 +205,7 @@ SparseSdf buildSignedDistance(const PointCloud& cloud, const SdfOptions& options
                                         nsum->assign(block->samples.size(), glm::vec3(0.0f));
                                 }
                                 const double w = std::exp(-d2 * inv2s2);
-                                const double d = std::clamp(glm::dot(n, xp), -radius, radius);
+                                const double d = std::clamp(glm::dot(n, xp), -band, band) * voxel;
                                 const auto idx = static_cast<std::size_t>(sampleIndex(glm::ivec3(x, y, z) - b * kB));
                                 SdfSample& s = block->samples[idx];
                                 s.distance += static_cast<float>(w * d);
