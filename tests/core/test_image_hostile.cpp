@@ -129,6 +129,19 @@ TEST(HostileCubeMap, FaceSizeAboveTheLimitIsRefused)
     EXPECT_TRUE(cube.empty());
 }
 
+TEST(HostileCubeMap, FinitePixelsNearFloatMaxAreAveragedNotDropped)
+{
+    lumis::CubeMapBuilder builder;
+    lumis::CubeMap cube;
+    const lumis::Panorama pano = lumis::makePanorama(cv::Mat(64, 128, CV_32FC3, cv::Scalar(3e38, 3e38, 3e38)), "bright");
+    builder.build(pano, 4, lumis::CubeMapFormat::Float, cube); // coarser than the source: area averages
+    for (const cv::Mat& face : cube.faces)
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c)
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_NEAR(face.at<cv::Vec3f>(r, c)[k] / 3e38, 1.0, 1e-5);
+}
+
 TEST(HostileSequence, WidePatternsAndExtraConversionsAreRefused)
 {
     lumis::test::TempDir dir;
