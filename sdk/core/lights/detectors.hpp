@@ -35,7 +35,6 @@ struct DetectionBuffers {
     std::vector<float> aperture_luminance;
     std::vector<LightCandidate> candidates;
     cv::Mat thesis_gray, thesis_blur, thesis_mask, thesis_region;
-    cv::Mat ambient; // CV_32FC3, working resolution: the map with the reported lights removed
 };
 
 // Both modes start here: the working image, its grid and statistics, and the estimate's

@@ -32,13 +32,14 @@ struct LightRemoval {
     }
 };
 
-// The working image with the removed lights' pixels replaced by their backgrounds. Each block
-// a light touches is recomputed from the source in double (as buildWorkingImage weighs it), never
-// by subtracting: a 1e30 pixel and a background of 1 do not both fit in one float.
-void buildAmbientMap(const Panorama& pano, const std::vector<LightRemoval>& removals, DetectionBuffers& b)
+// The SH of the working image with the removed lights' pixels replaced by their backgrounds.
+// Each block a light touches is recomputed from the source in double (as buildWorkingImage weighs
+// it), never by subtracting: a 1e30 pixel and a background of 1 do not both fit in one float.
+// The blocks are replaced in the working image for the projection and restored after it.
+SphericalHarmonics ambientSh(const Panorama& pano, const std::vector<LightRemoval>& removals, DetectionBuffers& b)
 {
-    b.work.mean_rgb.copyTo(b.ambient);
-    const int s = b.work.scale, w = pano.width(), ww = b.ambient.cols;
+    cv::Mat& map = b.work.mean_rgb;
+    const int s = b.work.scale, w = pano.width(), ww = map.cols;
     std::unordered_map<int, glm::vec3> replaced;
     std::vector<int> blocks;
     for (const LightRemoval& r : removals) {
@@ -49,7 +50,9 @@ void buildAmbientMap(const Panorama& pano, const std::vector<LightRemoval>& remo
     }
     std::sort(blocks.begin(), blocks.end());
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-    for (const int block : blocks) {
+    std::vector<cv::Vec3f> kept(blocks.size());
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+        const int block = blocks[k];
         const int bx = block % ww, by = block / ww;
         glm::dvec3 sum(0.0);
         double weight = 0.0;
@@ -71,10 +74,15 @@ void buildAmbientMap(const Panorama& pano, const std::vector<LightRemoval>& remo
             }
         }
         const glm::dvec3 mean = weight > 0.0 ? sum / weight : glm::dvec3(0.0);
-        auto& out = b.ambient.at<cv::Vec3f>(by, bx);
+        cv::Vec3f& out = map.at<cv::Vec3f>(by, bx);
+        kept[k] = out;
         for (int c = 0; c < 3; ++c)
             out[c] = static_cast<float>(std::clamp(mean[c], 0.0, static_cast<double>(std::numeric_limits<float>::max())));
     }
+    const SphericalHarmonics sh = projectToSh(map, ShProjectionOptions{256});
+    for (std::size_t k = 0; k < blocks.size(); ++k)
+        map.at<cv::Vec3f>(blocks[k] / ww, blocks[k] % ww) = kept[k];
+    return sh;
 }
 
 constexpr int kUnresolvedCorePixels = 4;
@@ -224,8 +232,8 @@ LightEstimate detectOnSphere(const Panorama& pano, const LightDetectionOptions& 
     for (Light& l : lights)
         l.relative_intensity = stats.mean > 0.0 ? l.intensity / stats.mean : 0.0;
     // The ambient: the map without the lights that are reported (the others stay in it).
-    buildAmbientMap(pano, excess_sh, b);
-    est.ambient_sh = projectToSh(b.ambient, ShProjectionOptions{256});
+    if (!excess_sh.empty())
+        est.ambient_sh = ambientSh(pano, excess_sh, b); // else it stays the whole map's
     est.lights = std::move(lights);
     return est;
 }
