@@ -13,9 +13,9 @@ uniform vec3 u_sh[9];                        // ambient radiance SH, the documen
 uniform float u_ambient_strength;
 uniform float u_exposure;
 
-uniform samplerCube u_environment;           // radiance cube + prefiltered mips
+uniform samplerCube u_environment;           // radiance cube + prefiltered mips (kEnvironmentTextureUnit)
 uniform float u_environment_max_lod;
-uniform sampler2D u_local_sample;            // the AR image around the object (IBL_LOCAL)
+uniform sampler2D u_local_sample;            // the AR image around the object (IBL_LOCAL, kLocalSampleTextureUnit)
 
 // World direction → cube-map lookup vector: cube = (x, z, −y)_world.
 vec3 worldToCube(vec3 d) { return vec3(d.x, d.z, -d.y); }
@@ -32,7 +32,7 @@ vec3 shIrradiance(vec3 n)
 }
 
 #ifdef SHADOWS
-uniform sampler2DShadow shadowTexture0;
+uniform sampler2DShadow shadowTexture0;      // kShadowMapTextureUnit
 uniform float u_shadow_softness;  // 0 hard … 1 soft: widens the PCF kernel
 varying vec4 v_shadow_coordinates;
 
@@ -40,9 +40,12 @@ varying vec4 v_shadow_coordinates;
 void computeShadowCoordinates(vec4 eye)
 {
     // VDSM (NO_SHADERS) sets the light's projection as eye-linear texgen planes on its base
-    // texture unit, which the renderer sets to 1.
-    v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[1]), dot(eye, gl_EyePlaneT[1]),
-                                dot(eye, gl_EyePlaneR[1]), dot(eye, gl_EyePlaneQ[1]));
+    // texture unit, kShadowMapTextureUnit (scene/materials/texture_units.hpp), defined here by
+    // material_program as LUMIS_SHADOW_TEXTURE_UNIT.
+    v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[LUMIS_SHADOW_TEXTURE_UNIT]),
+                                dot(eye, gl_EyePlaneT[LUMIS_SHADOW_TEXTURE_UNIT]),
+                                dot(eye, gl_EyePlaneR[LUMIS_SHADOW_TEXTURE_UNIT]),
+                                dot(eye, gl_EyePlaneQ[LUMIS_SHADOW_TEXTURE_UNIT]));
 }
 #endif
 
@@ -83,7 +86,7 @@ void diffuseLight(vec3 n, out vec3 shadowed, out vec3 unshadowed)
 }
 
 #ifdef LUMIS_FRAGMENT
-uniform sampler2D u_normal_map;
+uniform sampler2D u_normal_map;             // kNormalMapTextureUnit (a flat normal when the model has none)
 uniform float u_normal_map_strength;
 uniform float u_ibl_strength;
 uniform vec3 u_camera_position;

@@ -19,6 +19,7 @@ add_library(lumis_scene
   render/offscreen_renderer.cpp
   render/pinhole_projection.cpp
   gltf/gltf_loader.cpp
+  gltf/gltf_input_checks.cpp
   gltf/tangent_space.cpp
   gltf/gltf_mesh_writer.cpp
   materials/material_definition.cpp

@@ -1,6 +1,7 @@
 // lumis::loadGltf on hand-written files with closed-form answers: node matrices, TRS and the Z-up
 // turn, computed normals and tangents, strided normalized accessors, and decoded textures.
 #include "scene/gltf/gltf_loader.hpp"
+#include "scene/materials/texture_units.hpp"
 #include "support/gltf_test_assets.hpp"
 #include "support/temp_dir.hpp"
 
@@ -122,7 +123,7 @@ TEST(GltfLoader, ReadsStridedNormalizedAccessorsAndByteIndices) {
 }
 
 // A 2×1 PNG (red, green) as base colour and as normal map: decoded pixels in OSG images, the
-// colour texture sRGB on unit 0, the normal map linear on unit 1.
+// colour texture sRGB on kBaseColorTextureUnit, the normal map linear on kNormalMapTextureUnit.
 TEST(GltfLoader, TexturesCarryTheDecodedPixels) {
     cv::Mat pixels(1, 2, CV_8UC3);
     pixels.at<cv::Vec3b>(0, 0) = {0, 0, 255}; // OpenCV is BGR: red
@@ -143,8 +144,8 @@ TEST(GltfLoader, TexturesCarryTheDecodedPixels) {
     const osg::StateSet* state = geometries[0].geometry->getStateSet();
     ASSERT_TRUE(state);
     EXPECT_EQ(state->getName(), "painted");
-    const auto* colour = dynamic_cast<const osg::Texture2D*>(state->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
-    const auto* normal = dynamic_cast<const osg::Texture2D*>(state->getTextureAttribute(1, osg::StateAttribute::TEXTURE));
+    const auto* colour = dynamic_cast<const osg::Texture2D*>(state->getTextureAttribute(lumis::kBaseColorTextureUnit, osg::StateAttribute::TEXTURE));
+    const auto* normal = dynamic_cast<const osg::Texture2D*>(state->getTextureAttribute(lumis::kNormalMapTextureUnit, osg::StateAttribute::TEXTURE));
     ASSERT_TRUE(colour && normal && colour->getImage() && normal->getImage());
     const osg::Image& image = *colour->getImage();
     ASSERT_EQ(image.s(), 2);

@@ -145,6 +145,95 @@ struct TriangleAsset {
     }
 };
 
+// Hostile glTF, written small: each asks for a lot with a few bytes (tests/scene/test_gltf_hostile.cpp).
+
+// One triangle-less mesh whose POSITION accessor has no bufferView (glTF: all zeros) and
+// `count` elements, and optionally indices likewise (`index_count` > 0).
+inline std::string zeroAccessorAsset(std::uint64_t count, std::uint64_t index_count = 0) {
+    std::string primitive = R"({"attributes": {"POSITION": 0})";
+    std::string accessors = R"({"componentType": 5126, "count": )" + std::to_string(count) + R"(, "type": "VEC3"})";
+    if (index_count > 0) {
+        primitive += R"(, "indices": 1)";
+        accessors += R"(, {"componentType": 5125, "count": )" + std::to_string(index_count) + R"(, "type": "SCALAR"})";
+    }
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [)" + primitive + R"(}]}], "accessors": [)" + accessors + "]}";
+}
+
+// `levels` levels of two nodes each, both of which list both nodes of the next level as
+// children: 2^levels paths from the root to the one mesh at the bottom.
+inline std::string sharedNodesAsset(int levels) {
+    std::string nodes;
+    for (int level = 0; level < levels; ++level) {
+        const std::string children = std::to_string(2 * level + 2) + ", " + std::to_string(2 * level + 3);
+        for (int k = 0; k < 2; ++k) nodes += R"({"name": "L)" + std::to_string(level) + "_" + std::to_string(k) +
+                                             R"(", "children": [)" + children + "]},\n";
+    }
+    nodes += R"({"name": "bottom_a", "mesh": 0}, {"name": "bottom_b", "mesh": 0})";
+    std::vector<unsigned char> buffer;
+    append<float>(buffer, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + nodes + R"(],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + base64(buffer) + R"("}]})";
+}
+
+// A chain of `length` nodes, each the only child of the one before.
+inline std::string nodeChainAsset(int length) {
+    std::string nodes;
+    for (int k = 0; k < length; ++k) {
+        nodes += k + 1 < length ? R"({"children": [)" + std::to_string(k + 1) + "]}," : std::string("{}");
+    }
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + nodes + "]}";
+}
+
+// `depth` nested arrays in the asset's extras: [[[[ … ]]]].
+inline std::string deepExtrasAsset(std::size_t depth) {
+    return R"({"asset": {"version": "2.0", "extras": )" + std::string(depth, '[') + std::string(depth, ']') +
+           R"(}, "scenes": [{"nodes": []}]})";
+}
+
+// A triangle whose buffer is the external file `uri`, of `byte_length` bytes.
+inline std::string externalBufferAsset(const std::string& uri, std::size_t byte_length = 36) {
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "buffers": [{"byteLength": )" + std::to_string(byte_length) + R"(, "uri": ")" + uri + R"("}]})";
+}
+
+// The 36 bytes of externalBufferAsset's triangle.
+inline std::vector<char> triangleBufferBytes() {
+    std::vector<unsigned char> buffer;
+    append<float>(buffer, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    return {buffer.begin(), buffer.end()};
+}
+
+// A material whose base colour texture is the image at `image_uri` (a file or a data: URI).
+inline std::string texturedAsset(const std::string& image_uri) {
+    std::vector<unsigned char> buffer;
+    append<float>(buffer, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}], "images": [{"uri": ")" + image_uri + R"("}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + base64(buffer) + R"("}]})";
+}
+
+// The first 33 bytes of a PNG (signature and IHDR chunk) declaring width × height RGBA pixels:
+// all a decoder needs to ask for width · height · 4 bytes.
+inline std::vector<unsigned char> pngHeader(std::uint32_t width, std::uint32_t height) {
+    std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+    for (std::uint32_t v : {width, height}) {
+        for (int shift = 24; shift >= 0; shift -= 8) png.push_back(static_cast<unsigned char>(v >> shift));
+    }
+    png.insert(png.end(), {8, 6, 0, 0, 0, 0, 0, 0, 0}); // 8-bit RGBA, no interlace, (unchecked) CRC
+    return png;
+}
+
 inline void expectNear(const osg::Vec3d& actual, const osg::Vec3d& expected, double tolerance, const std::string& what) {
     EXPECT_NEAR(actual.x(), expected.x(), tolerance) << what;
     EXPECT_NEAR(actual.y(), expected.y(), tolerance) << what;

@@ -6,7 +6,10 @@
 #include "scene/gltf/gltf_loader.hpp"
 
 #include "core/error.hpp"
+#include "core/io/file_io.hpp"
+#include "scene/gltf/gltf_input_checks.hpp"
 #include "scene/gltf/tangent_space.hpp"
+#include "scene/materials/texture_units.hpp"
 
 #include <osg/BlendFunc>
 #include <osg/Geode>
@@ -34,8 +37,6 @@
 
 namespace lumis {
 namespace {
-
-constexpr int kMaxNodeDepth = 1000; // deeper hierarchies are surely corrupt (and would overflow)
 
 // The element a glTF index refers to, or nullptr when the index is out of range.
 template <class T> const T* element(const std::vector<T>& items, int index) {
@@ -91,7 +92,8 @@ private:
     }
     void warn(const std::string& what) const { OSG_WARN << "lumis: glTF file '" << path_ << "': " << what << std::endl; }
 
-    AccessorView viewAccessor(int index, const std::string& what) const;
+    // `max_count`: the most elements the accessor may have (a documented limit).
+    AccessorView viewAccessor(int index, const std::string& what, std::size_t max_count) const;
     // `expected`: the element count the accessor must have (that of POSITION), if any.
     template <class ArrayT>
     osg::ref_ptr<ArrayT> readArray(int index, const std::string& what, std::optional<std::size_t> expected = {}) const;
@@ -99,6 +101,8 @@ private:
     std::vector<std::uint32_t> readIndices(int index, std::size_t vertex_count, const std::string& what,
                                            int& component_type) const;
 
+    void checkHierarchy(const std::vector<int>& roots) const;
+    void checkTotals() const;
     osg::ref_ptr<osg::Node> convertNode(int index, int depth);
     osg::ref_ptr<osg::Geode> convertMesh(int index);
     osg::ref_ptr<osg::Geometry> convertPrimitive(const tinygltf::Primitive& primitive, const std::string& what);
@@ -109,13 +113,14 @@ private:
     const tinygltf::Model& model_;
     const GltfLoadOptions& options_;
     std::set<int> nodes_on_path_;                          // cycle guard
-    std::map<int, osg::ref_ptr<osg::Node>> nodes_;         // a node reached twice is shared
+    std::set<int> nodes_done_;                             // each node is converted once (one parent)
+    std::size_t total_vertices_ = 0, total_indices_ = 0;   // against kMaxGltfVertices, kMaxGltfIndices
     std::map<int, osg::ref_ptr<osg::Geode>> meshes_;       // meshes are instanced, not copied
     std::map<int, osg::ref_ptr<osg::StateSet>> materials_; // −1: the glTF default material
     std::map<std::pair<int, bool>, osg::ref_ptr<osg::Texture2D>> textures_;
 };
 
-AccessorView Converter::viewAccessor(int index, const std::string& what) const {
+AccessorView Converter::viewAccessor(int index, const std::string& what, std::size_t max_count) const {
     const tinygltf::Accessor* found = element(model_.accessors, index);
     if (found == nullptr) {
         fail(what + " refers to accessor " + std::to_string(index) + ", but the file has " +
@@ -124,6 +129,12 @@ AccessorView Converter::viewAccessor(int index, const std::string& what) const {
     const tinygltf::Accessor& accessor = *found;
     const std::string name = what + " (accessor " + std::to_string(index) + ")";
     if (accessor.sparse.isSparse) fail(name + " is sparse; sparse accessors are not supported");
+    // Bounded before anything is sized by it: an accessor without a bufferView reads as zeros and
+    // has no bytes to check its count against.
+    if (accessor.count > max_count) {
+        fail(name + " has " + std::to_string(accessor.count) + " elements, more than the limit of " +
+             std::to_string(max_count));
+    }
 
     AccessorView view;
     view.count = accessor.count;
@@ -173,7 +184,7 @@ AccessorView Converter::viewAccessor(int index, const std::string& what) const {
 template <class ArrayT>
 osg::ref_ptr<ArrayT> Converter::readArray(int index, const std::string& what, std::optional<std::size_t> expected) const {
     constexpr int n = ArrayT::ElementDataType::num_components;
-    const AccessorView view = viewAccessor(index, what);
+    const AccessorView view = viewAccessor(index, what, kMaxGltfVerticesPerPrimitive);
     if (view.components != n) {
         fail(what + " has " + std::to_string(view.components) + " components per element, expected " + std::to_string(n));
     }
@@ -189,7 +200,7 @@ osg::ref_ptr<ArrayT> Converter::readArray(int index, const std::string& what, st
 
 std::vector<std::uint32_t> Converter::readIndices(int index, std::size_t vertex_count, const std::string& what,
                                                   int& component_type) const {
-    const AccessorView view = viewAccessor(index, what);
+    const AccessorView view = viewAccessor(index, what, kMaxGltfIndicesPerPrimitive);
     component_type = view.component_type;
     if (view.components != 1 || view.normalized ||
         (view.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
@@ -243,6 +254,10 @@ osg::ref_ptr<osg::Geometry> Converter::convertPrimitive(const tinygltf::Primitiv
     geometry->setUseVertexBufferObjects(true);
     osg::ref_ptr<osg::Vec3Array> positions = readArray<osg::Vec3Array>(attribute("POSITION"), what + " POSITION");
     const std::size_t count = positions->size();
+    total_vertices_ += count; // each term ≤ kMaxGltfVerticesPerPrimitive: no overflow
+    if (total_vertices_ > kMaxGltfVertices) {
+        fail(what + ": the file's primitives have more than " + std::to_string(kMaxGltfVertices) + " vertices in all");
+    }
     geometry->setVertexArray(positions);
 
     // glTF requires unit normals and tangents; exporters round, so they are renormalised.
@@ -275,6 +290,10 @@ osg::ref_ptr<osg::Geometry> Converter::convertPrimitive(const tinygltf::Primitiv
     if (primitive.indices >= 0) {
         int component_type = 0;
         indices = readIndices(primitive.indices, count, what + " indices", component_type);
+        total_indices_ += indices.size();
+        if (total_indices_ > kMaxGltfIndices) {
+            fail(what + ": the file's primitives have more than " + std::to_string(kMaxGltfIndices) + " indices in all");
+        }
         geometry->addPrimitiveSet(drawElements(gl_mode, indices, component_type));
     } else {
         indices.reserve(count);
@@ -356,8 +375,9 @@ osg::ref_ptr<osg::Texture2D> Converter::texture(int index, bool srgb, const std:
 }
 
 // What a material gives shaders (see docs/rendering.md, "glTF models"): uniforms u_base_color
-// (vec4, linear), u_metallic, u_roughness (float); textures base colour (unit 0, sRGB), normal
-// (unit 1), metallic-roughness (unit 2); and an osg::Material for the fixed-function path.
+// (vec4, linear), u_metallic, u_roughness (float); textures base colour (sRGB), normal and
+// metallic-roughness on the units of scene/materials/texture_units.hpp, with their sampler
+// uniforms; and an osg::Material for the fixed-function path.
 osg::ref_ptr<osg::StateSet> Converter::materialStateSet(int index) {
     auto& cached = materials_[index];
     if (cached) return cached;
@@ -383,9 +403,15 @@ osg::ref_ptr<osg::StateSet> Converter::materialStateSet(int index) {
         state->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
         state->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
     }
-    if (auto t = texture(pbr.baseColorTexture.index, true, what)) state->setTextureAttributeAndModes(0, t);
-    if (auto t = texture(material.normalTexture.index, false, what)) state->setTextureAttributeAndModes(1, t);
-    if (auto t = texture(pbr.metallicRoughnessTexture.index, false, what)) state->setTextureAttributeAndModes(2, t);
+    const auto bind = [&](unsigned unit, const char* sampler, osg::Texture2D* t) {
+        state->setTextureAttributeAndModes(unit, t);
+        state->addUniform(new osg::Uniform(sampler, static_cast<int>(unit)));
+    };
+    if (auto t = texture(pbr.baseColorTexture.index, true, what)) bind(kBaseColorTextureUnit, "u_base_color_map", t);
+    if (auto t = texture(material.normalTexture.index, false, what)) bind(kNormalMapTextureUnit, "u_normal_map", t);
+    if (auto t = texture(pbr.metallicRoughnessTexture.index, false, what)) {
+        bind(kMetallicRoughnessTextureUnit, "u_metallic_roughness_map", t);
+    }
     cached = state;
     return cached;
 }
@@ -413,8 +439,12 @@ osg::ref_ptr<osg::Node> Converter::convertNode(int index, int depth) {
     const tinygltf::Node* found = element(model_.nodes, index);
     if (found == nullptr) fail("node " + std::to_string(index) + " is referenced but does not exist");
     if (nodes_on_path_.count(index) != 0) fail("node " + std::to_string(index) + " is its own ancestor (a cycle)");
-    if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth));
-    if (const auto done = nodes_.find(index); done != nodes_.end()) return done->second;
+    if (depth >= kMaxGltfNodeDepth) {
+        fail("node " + std::to_string(index) + " is deeper than the limit of " + std::to_string(kMaxGltfNodeDepth) +
+             " levels of the node hierarchy");
+    }
+    // checkHierarchy made every node the child of one parent at most: reaching one twice is a bug.
+    if (!nodes_done_.insert(index).second) fail("node " + std::to_string(index) + " is reached twice");
     const tinygltf::Node& node = *found;
 
     osg::ref_ptr<osg::MatrixTransform> transform = new osg::MatrixTransform;
@@ -441,8 +471,71 @@ osg::ref_ptr<osg::Node> Converter::convertNode(int index, int depth) {
     nodes_on_path_.insert(index);
     for (int child : node.children) transform->addChild(convertNode(child, depth + 1));
     nodes_on_path_.erase(index);
-    nodes_[index] = transform;
     return transform;
+}
+
+// glTF 2.0 §3.5.3: the nodes form disjoint trees; a node has at most one parent and a scene's
+// nodes are roots. Sharing a node between parents would let a few hundred bytes of JSON describe
+// 2^30 paths through the OSG graph, so it is refused rather than instanced.
+void Converter::checkHierarchy(const std::vector<int>& roots) const {
+    if (model_.nodes.size() > kMaxGltfNodes) {
+        fail("has " + std::to_string(model_.nodes.size()) + " nodes, more than the limit of " + std::to_string(kMaxGltfNodes));
+    }
+    std::vector<int> parent(model_.nodes.size(), -1);
+    for (std::size_t p = 0; p < model_.nodes.size(); ++p) {
+        for (int child : model_.nodes[p].children) {
+            if (element(model_.nodes, child) == nullptr) {
+                fail("node " + std::to_string(child) + " is referenced by node " + std::to_string(p) + " but does not exist");
+            }
+            int& known = parent[static_cast<std::size_t>(child)];
+            if (known >= 0) {
+                const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(child)];
+                fail("node " + std::to_string(child) + " '" + node.name + "' has two parents (nodes " + std::to_string(known) +
+                     " and " + std::to_string(p) + "); glTF allows one");
+            }
+            known = static_cast<int>(p);
+        }
+    }
+    std::set<int> listed;
+    for (int root : roots) {
+        if (element(model_.nodes, root) == nullptr) fail("node " + std::to_string(root) + " is referenced but does not exist");
+        if (!listed.insert(root).second) fail("the scene lists node " + std::to_string(root) + " twice");
+        if (parent[static_cast<std::size_t>(root)] >= 0) {
+            fail("node " + std::to_string(root) + " is a root of the scene but also a child of node " +
+                 std::to_string(parent[static_cast<std::size_t>(root)]));
+        }
+    }
+}
+
+// The vertex and index counts of all primitives, added up before any is converted: a file of
+// many primitives, each under the per-primitive limits, fails before it allocates.
+void Converter::checkTotals() const {
+    std::size_t vertices = 0, indices = 0;
+    // The count of an accessor, refused above `limit` (so the sums below cannot overflow).
+    const auto countOf = [&](int accessor, std::size_t limit, const char* what) -> std::size_t {
+        const tinygltf::Accessor* found = element(model_.accessors, accessor);
+        if (found == nullptr) return 0; // reported when the primitive is converted
+        if (found->count > limit) {
+            fail(std::string(what) + " (accessor " + std::to_string(accessor) + ") has " + std::to_string(found->count) +
+                 " elements, more than the limit of " + std::to_string(limit));
+        }
+        return found->count;
+    };
+    for (const tinygltf::Mesh& mesh : model_.meshes) {
+        for (const tinygltf::Primitive& primitive : mesh.primitives) {
+            const auto position = primitive.attributes.find("POSITION");
+            if (position != primitive.attributes.end()) {
+                vertices += countOf(position->second, kMaxGltfVerticesPerPrimitive, "POSITION");
+            }
+            indices += countOf(primitive.indices, kMaxGltfIndicesPerPrimitive, "indices");
+            if (vertices > kMaxGltfVertices) {
+                fail("its primitives have more than " + std::to_string(kMaxGltfVertices) + " vertices in all (the limit)");
+            }
+            if (indices > kMaxGltfIndices) {
+                fail("its primitives have more than " + std::to_string(kMaxGltfIndices) + " indices in all (the limit)");
+            }
+        }
+    }
 }
 
 osg::ref_ptr<osg::Node> Converter::convert() {
@@ -467,49 +560,149 @@ osg::ref_ptr<osg::Node> Converter::convert() {
             if (children.count(i) == 0) roots.push_back(i);
         }
     }
+    checkHierarchy(roots);
+    checkTotals();
     for (int node : roots) root->addChild(convertNode(node, 0));
     return root;
 }
 
-// The total length a GLB header declares (bytes 8..11, little-endian), or nothing when the file
-// does not start with the magic "glTF".
-std::optional<std::uint64_t> glbDeclaredLength(const std::string& path) {
-    std::ifstream file(path, std::ios::binary);
-    unsigned char header[12] = {};
-    if (!file.read(reinterpret_cast<char*>(header), sizeof header) || std::memcmp(header, "glTF", 4) != 0) return {};
-    return std::uint64_t{header[8]} | std::uint64_t{header[9]} << 8 | std::uint64_t{header[10]} << 16 |
-           std::uint64_t{header[11]} << 24;
+std::uint32_t littleEndian32(const std::string& bytes, std::size_t at) {
+    std::uint32_t value = 0;
+    for (std::size_t k = 0; k < 4; ++k) value |= std::uint32_t{static_cast<unsigned char>(bytes[at + k])} << (8 * k);
+    return value;
+}
+
+// How tinygltf reaches files: through these checks instead of its own fopen (which would block
+// on a FIFO and read anything a URI names).
+struct ResourceAccess {
+    std::string asset_folder;
+    bool allow_outside = false;
+    std::string refused; // the first refusal, reported as the load's error
+    const tinygltf::Model* model = nullptr;
+    std::string file;    // for messages
+
+    void refuse(const std::string& why) {
+        if (refused.empty()) refused = why;
+    }
+};
+
+bool resourceExists(const std::string& path, void*) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec); // stat only: opening a FIFO would block
+}
+
+std::string resourcePathAsIs(const std::string& path, void*) { return path; }
+
+bool readResource(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    auto& access = *static_cast<ResourceAccess*>(user);
+    std::string checked = path;
+    if (!access.allow_outside) {
+        const std::optional<std::string> inside = insideFolder(access.asset_folder, path);
+        if (!inside) {
+            access.refuse("the URI '" + path + "' leads outside the asset's folder '" + access.asset_folder +
+                          "' (GltfLoadOptions::allow_outside_asset_folder allows it)");
+            if (err != nullptr) *err = access.refused;
+            return false;
+        }
+        checked = *inside;
+    }
+    try {
+        const std::string bytes = readFileBytes(checked, kMaxGltfResourceBytes, "glTF resource");
+        out->assign(bytes.begin(), bytes.end());
+        return true;
+    } catch (const Error& e) {
+        access.refuse(e.what());
+        if (err != nullptr) *err = e.what();
+        return false;
+    }
+}
+
+bool refuseWriting(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err != nullptr) *err = "the glTF loader writes no files";
+    return false;
+}
+
+// Checks an image's declared size before stb decodes it (a 3 MB PNG can declare 4 GB of pixels),
+// and an image's bufferView range, which tinygltf hands over unchecked.
+bool loadCheckedImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int width, int height,
+                      const unsigned char* bytes, int size, void* user) {
+    auto& access = *static_cast<ResourceAccess*>(user);
+    const std::string name = "image " + std::to_string(index);
+    const auto refuse = [&](const std::string& why) {
+        access.refuse(name + " " + why);
+        if (err != nullptr) *err += access.refused + "\n";
+        return false;
+    };
+    if (image->bufferView >= 0) {
+        const tinygltf::BufferView* view = element(access.model->bufferViews, image->bufferView);
+        const tinygltf::Buffer* buffer = view == nullptr ? nullptr : element(access.model->buffers, view->buffer);
+        if (buffer == nullptr || view->byteOffset > buffer->data.size() ||
+            view->byteLength > buffer->data.size() - view->byteOffset) {
+            return refuse("lies in bufferView " + std::to_string(image->bufferView) + ", which runs past its buffer");
+        }
+    }
+    if (bytes == nullptr || size <= 0) return refuse("is empty");
+    const std::optional<DeclaredImageSize> declared = declaredImageSize(bytes, static_cast<std::size_t>(size));
+    if (!declared) return refuse("is neither PNG nor JPEG (the image types glTF allows)");
+    if (declared->width == 0 || declared->height == 0 || declared->width > kMaxGltfImageSide ||
+        declared->height > kMaxGltfImageSide ||
+        std::uint64_t{declared->width} * declared->height > kMaxGltfImagePixels) {
+        return refuse("declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
+                      " pixels, more than the limit (" + std::to_string(kMaxGltfImageSide) + " a side, " +
+                      std::to_string(kMaxGltfImagePixels) + " in all)");
+    }
+    return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
 }
 
 } // namespace
 
 osg::ref_ptr<osg::Node> loadGltf(const std::string& path, const GltfLoadOptions& options) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-        throw Error("glTF file '" + path + "': " +
-                    (std::filesystem::exists(path, ec) ? "is not a regular file" : "does not exist"));
-    }
+    if (!std::filesystem::exists(path, ec)) throw Error("glTF file '" + path + "': does not exist");
+    const std::string bytes = readFileBytes(path, kMaxGltfFileBytes, "glTF file");
     std::string extension = std::filesystem::path(path).extension().string();
     for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     // GLB by its magic bytes, whatever the name says; ".glb" without them is reported as such.
-    const std::optional<std::uint64_t> glb_length = glbDeclaredLength(path);
-    const bool binary = glb_length.has_value() || extension == ".glb";
-    if (const std::uint64_t size = std::filesystem::file_size(path, ec); glb_length && !ec && *glb_length > size) {
-        throw Error("glTF file '" + path + "' is truncated: its GLB header says " + std::to_string(*glb_length) +
-                    " bytes, the file has " + std::to_string(size));
+    const bool glb_magic = bytes.size() >= 12 && bytes.compare(0, 4, "glTF") == 0;
+    const bool binary = glb_magic || extension == ".glb";
+    std::string_view json = bytes;
+    if (glb_magic) {
+        const std::uint64_t declared = littleEndian32(bytes, 8);
+        if (declared > bytes.size()) {
+            throw Error("glTF file '" + path + "' is truncated: its GLB header says " + std::to_string(declared) +
+                        " bytes, the file has " + std::to_string(bytes.size()));
+        }
+        // The JSON chunk (its length and type are tinygltf's to check; only its depth is ours).
+        const std::size_t json_length = bytes.size() >= 20 ? littleEndian32(bytes, 12) : 0;
+        json = std::string_view(bytes).substr(std::min<std::size_t>(20, bytes.size()), json_length);
+    }
+    if (jsonNestingDepth(json, kMaxGltfJsonDepth) > kMaxGltfJsonDepth) {
+        throw Error("glTF file '" + path + "': its JSON nests arrays and objects deeper than the limit of " +
+                    std::to_string(kMaxGltfJsonDepth) + " levels");
     }
 
     tinygltf::TinyGLTF parser;
     tinygltf::Model model;
+    ResourceAccess access;
+    access.asset_folder = std::filesystem::path(path).parent_path().string();
+    if (access.asset_folder.empty()) access.asset_folder = ".";
+    access.allow_outside = options.allow_outside_asset_folder;
+    access.model = &model;
+    access.file = path;
+    parser.SetFsCallbacks(tinygltf::FsCallbacks{&resourceExists, &resourcePathAsIs, &readResource, &refuseWriting, &access});
+    parser.SetImageLoader(&loadCheckedImage, &access);
     std::string error, warning;
     bool ok = false;
     try {
-        ok = binary ? parser.LoadBinaryFromFile(&model, &error, &warning, path)
-                    : parser.LoadASCIIFromFile(&model, &error, &warning, path);
+        const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+        const auto size = static_cast<unsigned int>(bytes.size()); // ≤ kMaxGltfFileBytes
+        ok = binary ? parser.LoadBinaryFromMemory(&model, &error, &warning, data, size, access.asset_folder)
+                    : parser.LoadASCIIFromString(&model, &error, &warning, bytes.data(), size, access.asset_folder);
     } catch (const std::exception& e) { // tinygltf's JSON parser may throw on malformed input
         error = e.what();
         ok = false;
     }
+    if (!access.refused.empty()) throw Error("glTF file '" + path + "': " + access.refused);
     if (!ok) {
         throw Error("glTF file '" + path + "' could not be read as " + (binary ? "binary glTF (.glb)" : "glTF JSON") +
                     ": " + (error.empty() ? "unknown tinygltf error" : trimmed(error)));

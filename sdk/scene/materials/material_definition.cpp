@@ -1,6 +1,8 @@
 #include "scene/materials/material_definition.hpp"
 
 #include "core/error.hpp"
+#include "core/io/file_io.hpp"
+#include "scene/gltf/gltf_input_checks.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -119,17 +121,48 @@ const MaterialParameter* MaterialDefinition::find(const std::string& parameter) 
     return nullptr;
 }
 
+bool isDefineName(const std::string& name)
+{
+    const auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+    const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    if (name.empty() || name.size() > kMaxDefineNameLength || !letter(name[0]))
+        return false;
+    if (!std::all_of(name.begin(), name.end(), [&](char c) { return letter(c) || digit(c); }))
+        return false;
+    return name.rfind("GL_", 0) != 0 && name.rfind("LUMIS_", 0) != 0 && name.find("__") == std::string::npos;
+}
+
+namespace {
+
+// Everything inside the JSON, once it parsed: type errors and the like from nlohmann become
+// errors naming the file (the checks above name the key; this is the net under them).
+MaterialDefinition readDefinition(const std::string& json_path, const json& j);
+
+} // namespace
+
 MaterialDefinition loadMaterialDefinition(const std::string& json_path)
 {
-    std::ifstream in(json_path);
-    if (!in)
-        throw Error("cannot read material definition '" + json_path + "'");
+    const std::string text = readFileBytes(json_path, kMaxMaterialFileBytes, "material definition");
+    if (jsonNestingDepth(text, kMaxMaterialJsonDepth) > kMaxMaterialJsonDepth)
+        throw Error(json_path + ": nests arrays and objects deeper than the limit of " +
+                    std::to_string(kMaxMaterialJsonDepth) + " levels");
     json j;
     try {
-        in >> j;
-    } catch (const json::parse_error& e) {
+        j = json::parse(text);
+    } catch (const json::exception& e) { // syntax, and numbers beyond double (1e400): out_of_range
         throw Error(json_path + ": not valid JSON: " + e.what());
     }
+    try {
+        return readDefinition(json_path, j);
+    } catch (const json::exception& e) {
+        throw Error(json_path + ": " + e.what());
+    }
+}
+
+namespace {
+
+MaterialDefinition readDefinition(const std::string& json_path, const json& j)
+{
     if (!j.is_object())
         fail(json_path, "$", "expected an object");
     requireKeys(json_path, "$", j, {"name", "description", "vertex", "fragment", "defines", "exclusive", "inputs", "define_inputs", "parameters"});
@@ -149,9 +182,17 @@ MaterialDefinition loadMaterialDefinition(const std::string& json_path)
         if (!j["defines"].is_array())
             fail(json_path, "$.defines", "expected an array of names");
         for (std::size_t k = 0; k < j["defines"].size(); ++k) {
+            const std::string where = "$.defines[" + std::to_string(k) + "]";
             if (!j["defines"][k].is_string())
-                fail(json_path, "$.defines[" + std::to_string(k) + "]", "expected a name");
-            m.defines.push_back(j["defines"][k].get<std::string>());
+                fail(json_path, where, "expected a name");
+            const std::string name = j["defines"][k].get<std::string>();
+            if (!isDefineName(name))
+                fail(json_path, where, "'" + name.substr(0, 80) + "' is not a define name (letters, digits and _, not "
+                                       "starting with a digit, GL_, LUMIS_ or __, at most " +
+                                       std::to_string(kMaxDefineNameLength) + " characters)");
+            if (std::find(m.defines.begin(), m.defines.end(), name) != m.defines.end())
+                fail(json_path, where, "duplicate define '" + name + "'");
+            m.defines.push_back(name);
         }
     }
     if (j.contains("exclusive")) {
@@ -200,6 +241,9 @@ MaterialDefinition loadMaterialDefinition(const std::string& json_path)
         if (!pj.contains("type") || !pj["type"].is_string())
             fail(json_path, path + ".type", "missing (a string)");
         p.type = parseType(json_path, path + ".type", pj["type"].get<std::string>());
+        for (const char* key : {"label", "group"})
+            if (pj.contains(key) && !pj[key].is_string())
+                fail(json_path, path + "." + key, "expected a string");
         p.label = pj.value("label", p.name);
         p.group = pj.value("group", std::string("General"));
         if (p.type != ParameterType::Bool) {
@@ -219,6 +263,8 @@ MaterialDefinition loadMaterialDefinition(const std::string& json_path)
     }
     return m;
 }
+
+} // namespace
 
 std::map<std::string, MaterialDefinition> loadMaterialLibrary(const std::string& folder)
 {

@@ -4,6 +4,8 @@
 // uniforms from the schema, and the editor builds its panels from it.
 #include <glm/vec4.hpp>
 
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <string>
@@ -52,7 +54,18 @@ inline const std::set<std::string> kMaterialInputs = {"lights", "ambient_sh", "e
 // environment input becomes "local_sample".
 std::set<std::string> materialInputs(const MaterialDefinition& material, const std::set<std::string>& variant);
 
-// Reads and checks a definition: known keys, types, defaults inside ranges, shader files exist.
+// A define (variant switch) name: [A-Za-z_][A-Za-z0-9_]*, at most kMaxDefineNameLength long, not
+// starting with GL_, LUMIS_ (lumis' own) or containing __ (reserved by GLSL). Defines are pasted
+// into GLSL as `#define NAME 1`, so nothing else may get there.
+inline constexpr std::size_t kMaxDefineNameLength = 64;
+bool isDefineName(const std::string& name);
+
+inline constexpr std::uintmax_t kMaxMaterialFileBytes = std::uintmax_t{1} << 20; // 1 MiB of JSON
+inline constexpr std::size_t kMaxMaterialJsonDepth = 32;                        // nested arrays/objects
+
+// Reads and checks a definition: known keys, types, defaults inside ranges, shader files exist,
+// define names. Every problem (JSON syntax, a wrong type, a number out of double's range) is a
+// lumis::Error naming the file and the JSON path.
 // Throws lumis::Error naming the file and the JSON path of the problem (e.g.
 // "materials/blinn_phong.json: parameters[2].default: 900 is outside [1, 512]").
 MaterialDefinition loadMaterialDefinition(const std::string& json_path);

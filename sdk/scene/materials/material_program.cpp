@@ -1,35 +1,86 @@
 #include "scene/materials/material_program.hpp"
 
 #include "core/error.hpp"
+#include "core/io/file_io.hpp"
 #include "scene/gltf/gltf_loader.hpp"
+#include "scene/materials/texture_units.hpp"
 
 #include <osg/GLExtensions>
 #include <osg/Shader>
+#include <osg/Texture2D>
 #include <osg/Uniform>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 namespace lumis {
 namespace {
 
 std::string readFile(const std::string& path, const std::string& material)
 {
-    std::ifstream in(path);
-    if (!in)
-        throw Error("material '" + material + "': cannot read shader '" + path + "'");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    try {
+        return readFileBytes(path, kMaxShaderFileBytes, "shader");
+    } catch (const Error& e) {
+        throw Error("material '" + material + "': " + e.what());
+    }
+}
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// The file of a line `#include "file"` (spaces allowed around each part), or nothing for any
+// other line. One pass over the line, no backtracking: a 50 KB line costs 50 KB of reading.
+std::optional<std::string> includedFile(std::string_view line)
+{
+    std::size_t at = 0;
+    const auto skipSpaces = [&] {
+        while (at < line.size() && isSpace(line[at]))
+            ++at;
+    };
+    skipSpaces();
+    if (at >= line.size() || line[at] != '#')
+        return std::nullopt;
+    ++at;
+    skipSpaces();
+    if (line.substr(at, 7) != "include")
+        return std::nullopt;
+    at += 7;
+    const std::size_t before_quote = at;
+    skipSpaces();
+    if (at == before_quote || at >= line.size() || line[at] != '"')
+        return std::nullopt;
+    const std::size_t name_start = ++at;
+    const std::size_t name_end = line.find('"', name_start);
+    if (name_end == std::string_view::npos || name_end == name_start)
+        return std::nullopt;
+    at = name_end + 1;
+    skipSpaces();
+    if (at != line.size())
+        return std::nullopt;
+    return std::string(line.substr(name_start, name_end - name_start));
+}
+
+// Digits at `at`, advancing past them; nothing when there are none.
+std::optional<std::string> digitsAt(const std::string& text, std::size_t& at)
+{
+    const std::size_t start = at;
+    while (at < text.size() && std::isdigit(static_cast<unsigned char>(text[at])))
+        ++at;
+    if (at == start)
+        return std::nullopt;
+    return text.substr(start, at - start);
 }
 
 // Appends `path` to `out`, expanding includes; #line directives keep driver line numbers right.
 void expand(const std::string& path, const std::string& material, ShaderSource& out, std::vector<std::string>& stack)
 {
-    const std::string canonical = std::filesystem::weakly_canonical(path).string();
+    std::error_code ec;
+    std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+    if (ec)
+        canonical = path; // a name too long to resolve: readFile below says what is wrong with it
     for (const std::string& open : stack)
         if (open == canonical)
             throw Error("material '" + material + "': include cycle through '" + path + "'");
@@ -44,15 +95,17 @@ void expand(const std::string& path, const std::string& material, ShaderSource& 
     int number = 0;
     // GLSL 1.20: the line after "#line L S" is line L + 1 of source string S.
     out.text += "#line 0 " + std::to_string(index) + "\n";
-    static const std::regex include(R"(^\s*#\s*include\s+\"([^\"]+)\"\s*$)");
     while (std::getline(lines, line)) {
         ++number;
-        std::smatch m;
-        if (std::regex_match(line, m, include)) {
-            const std::string child = (std::filesystem::path(path).parent_path() / m[1].str()).string();
-            if (!std::filesystem::is_regular_file(child))
+        if (const std::optional<std::string> included = includedFile(line)) {
+            if (stack.size() >= kMaxShaderIncludeDepth)
+                throw Error("material '" + material + "': " + path + ":" + std::to_string(number) +
+                            ": includes nest deeper than the limit of " + std::to_string(kMaxShaderIncludeDepth));
+            const std::string child = (std::filesystem::path(path).parent_path() / *included).string();
+            std::error_code missing;
+            if (!std::filesystem::exists(child, missing))
                 throw Error("material '" + material + "': " + path + ":" + std::to_string(number) + ": included file '" +
-                            m[1].str() + "' does not exist");
+                            *included + "' does not exist");
             expand(child, material, out, stack);
             out.text += "#line " + std::to_string(number) + " " + std::to_string(index) + "\n";
         } else {
@@ -101,8 +154,15 @@ ShaderSource assembleShader(const MaterialDefinition& material, ShaderStage stag
     // textureCubeLod in fragment shaders needs ARB_shader_texture_lod with GLSL 1.20.
     source.text = "#version 120\n#extension GL_ARB_shader_texture_lod : enable\n";
     source.text += stage == ShaderStage::Vertex ? "#define LUMIS_VERTEX 1\n" : "#define LUMIS_FRAGMENT 1\n";
-    for (const std::string& d : defines)
+    source.text += "#define LUMIS_SHADOW_TEXTURE_UNIT " + std::to_string(kShadowMapTextureUnit) + "\n";
+    // The names were checked as identifiers when the definition was read (isDefineName); checked
+    // again here for definitions built in code.
+    for (const std::string& d : defines) {
+        if (!isDefineName(d))
+            throw Error("material '" + material.name + "' (" + material.file + "): define '" + d +
+                        "' is not a name (letters, digits and _, not starting with a digit, GL_, LUMIS_ or __)");
         source.text += "#define " + d + " 1\n";
+    }
     std::vector<std::string> stack;
     expand(stage == ShaderStage::Vertex ? material.vertex_shader : material.fragment_shader, material.name, source, stack);
     return source;
@@ -110,18 +170,35 @@ ShaderSource assembleShader(const MaterialDefinition& material, ShaderStage stag
 
 std::string explainCompileLog(const ShaderSource& source, const std::string& log)
 {
-    // Mesa: "0:12(5): error: ...", NVIDIA: "0(12) : error ...": source-string number, then line.
-    static const std::regex location(R"((\d+)[:(](\d+)\)?(\(\d+\))?)");
+    // Mesa: "0:12(5): error: ...", NVIDIA: "0(12) : error ...": source-string number, then line
+    // (then Mesa's column). Read by hand, as includedFile: no regex on text from outside.
     std::istringstream lines(log);
     std::string line, out;
     while (std::getline(lines, line)) {
-        std::smatch m;
-        if (std::regex_search(line, m, location) && m.position(0) == 0) {
-            const auto index = static_cast<std::size_t>(std::stoul(m[1].str()));
+        std::size_t at = 0;
+        const std::optional<std::string> string_number = digitsAt(line, at);
+        std::optional<std::string> line_number;
+        if (string_number && at < line.size() && (line[at] == ':' || line[at] == '(')) {
+            const bool parenthesised = line[at] == '(';
+            ++at;
+            line_number = digitsAt(line, at);
+            if (line_number && parenthesised && at < line.size() && line[at] == ')')
+                ++at;
+        }
+        if (line_number) {
+            std::string column;
+            if (at < line.size() && line[at] == '(') {
+                std::size_t after = at + 1;
+                if (const auto digits = digitsAt(line, after); digits && after < line.size() && line[after] == ')') {
+                    column = "(" + *digits + ")";
+                    at = after + 1;
+                }
+            }
+            const std::size_t index = string_number->size() < 6 ? std::stoul(*string_number) : source.files.size();
             const std::string file = index < source.files.size()
                 ? std::filesystem::path(source.files[index]).filename().string()
-                : "source " + m[1].str();
-            out += file + ":" + m[2].str() + m[3].str() + line.substr(static_cast<std::size_t>(m.length(0))) + "\n";
+                : "source " + *string_number;
+            out += file + ":" + *line_number + column + line.substr(at) + "\n";
         } else if (!line.empty() && line[0] != '\0') {
             out += line + "\n";
         }
@@ -129,12 +206,29 @@ std::string explainCompileLog(const ShaderSource& source, const std::string& log
     return out;
 }
 
+std::string variantName(const MaterialDefinition& material, const std::set<std::string>& defines)
+{
+    std::string variant;
+    for (const std::string& d : defines)
+        variant += (variant.empty() ? "" : ", ") + d;
+    return "material '" + material.name + "' (" + material.file + "), variant [" + variant + "]";
+}
+
 osg::ref_ptr<osg::Program> buildProgram(const MaterialDefinition& material, const std::set<std::string>& defines)
 {
     osg::ref_ptr<osg::Program> program = new osg::Program;
-    program->setName(material.name);
-    program->addShader(new osg::Shader(osg::Shader::VERTEX, assembleShader(material, ShaderStage::Vertex, defines).text));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, assembleShader(material, ShaderStage::Fragment, defines).text));
+    program->setName(variantName(material, defines));
+    for (const ShaderStage stage : {ShaderStage::Vertex, ShaderStage::Fragment}) {
+        const ShaderSource source = assembleShader(material, stage, defines);
+        osg::ref_ptr<osg::Shader> shader =
+            new osg::Shader(stage == ShaderStage::Vertex ? osg::Shader::VERTEX : osg::Shader::FRAGMENT, source.text);
+        // The source-string table, for explainCompileLog when the renderer finds it does not compile.
+        std::string files;
+        for (const std::string& file : source.files)
+            files += file + "\n";
+        shader->setUserValue(kShaderFilesUserValue, files);
+        program->addShader(shader);
+    }
     program->addBindAttribLocation("a_tangent", kTangentAttribute);
     return program;
 }
@@ -179,6 +273,20 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
 void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
                      const std::map<std::string, ParameterValue>& values)
 {
+    // NORMAL_MAP on a model without a normal texture reads a flat normal, never another unit's
+    // texture; the glTF loader's own binding (on the geometry, below this state) takes precedence.
+    osg::ref_ptr<osg::Image> image = new osg::Image;
+    image->allocateImage(1, 1, 1, GL_RGB, GL_UNSIGNED_BYTE);
+    image->data()[0] = 128;
+    image->data()[1] = 128;
+    image->data()[2] = 255;
+    osg::ref_ptr<osg::Texture2D> flat_normal = new osg::Texture2D(image);
+    // Nearest, no mipmaps: llvmpipe sampled this 1x1 texture with a mipmapping filter as a
+    // gradient across the surface instead of one value.
+    flat_normal->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+    flat_normal->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+    state.setTextureAttributeAndModes(kNormalMapTextureUnit, flat_normal.get());
+    state.getOrCreateUniform("u_normal_map", osg::Uniform::SAMPLER_2D)->set(static_cast<int>(kNormalMapTextureUnit));
     for (const MaterialParameter& p : material.parameters) {
         const auto it = values.find(p.name);
         const glm::dvec4 v = it != values.end() ? it->second.value : p.default_value.value;

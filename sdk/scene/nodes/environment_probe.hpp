@@ -4,6 +4,7 @@
 // update() copies new faces into the same images (no reallocation while the size is unchanged).
 #include "core/environment/cube_map.hpp"
 #include "core/environment/specular_prefilter.hpp"
+#include "scene/materials/texture_units.hpp"
 
 #include <osg/StateSet>
 #include <osg/TextureCubeMap>
@@ -15,7 +16,7 @@ namespace lumis {
 
 class EnvironmentProbe {
 public:
-    explicit EnvironmentProbe(unsigned texture_unit = 2);
+    explicit EnvironmentProbe(unsigned texture_unit = kEnvironmentTextureUnit);
 
     // A float cube map (CV_32FC3 faces), with or without its prefiltered chain (levels[0] is the
     // cube itself). Throws lumis::Error for 8-bit faces or mismatched levels.

@@ -2,6 +2,7 @@
 // An object's local sample (the AR image around it, core/environment/local_sample.hpp) as a live
 // texture for the materials' IBL_LOCAL mode (u_local_sample). update() copies into the same image.
 #include "core/environment/local_sample.hpp"
+#include "scene/materials/texture_units.hpp"
 
 #include <osg/StateSet>
 #include <osg/Texture2D>
@@ -11,7 +12,7 @@ namespace lumis {
 
 class LocalProbe {
 public:
-    explicit LocalProbe(unsigned texture_unit = 3);
+    explicit LocalProbe(unsigned texture_unit = kLocalSampleTextureUnit);
 
     // Float RGB (linear) or 8-bit RGB (sRGB) samples. Nothing (nullptr) keeps the last one.
     void update(const LocalSample* sample);

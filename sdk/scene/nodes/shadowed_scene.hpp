@@ -10,6 +10,7 @@
 // kCastsShadowMask, receives when it has kReceivesShadowMask (OSG's default mask ~0 has both).
 // A ground plane that only catches shadows should get kReceivesShadowMask alone: it then never
 // shadows itself (no acne on it).
+#include "scene/materials/texture_units.hpp"
 #include "scene/nodes/light_rig.hpp"
 
 #include <osgShadow/ShadowedScene>
@@ -18,7 +19,7 @@ namespace lumis {
 
 inline constexpr unsigned kCastsShadowMask = 0x1;
 inline constexpr unsigned kReceivesShadowMask = 0x2;
-inline constexpr unsigned kShadowTextureUnit = 1; // gl_EyePlane*[1] in common.glsl
+inline constexpr unsigned kShadowTextureUnit = kShadowMapTextureUnit; // LUMIS_SHADOW_TEXTURE_UNIT in common.glsl
 
 // A ShadowedScene whose only child is `rig` (add the objects under the rig, so that they see its
 // uniforms). The shadow map is map_size × map_size texels. The shadow-casting light follows

@@ -1,6 +1,7 @@
 #include "scene/nodes/video_background.hpp"
 
 #include "core/error.hpp"
+#include "scene/materials/texture_units.hpp"
 
 #include <osg/Depth>
 #include <osg/Geode>
@@ -43,12 +44,12 @@ VideoBackground::VideoBackground()
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
     geode->addDrawable(quad);
     osg::StateSet* state = geode->getOrCreateStateSet();
-    state->setTextureAttributeAndModes(0, texture_.get(), osg::StateAttribute::ON);
+    state->setTextureAttributeAndModes(kVideoBackgroundTextureUnit, texture_.get(), osg::StateAttribute::ON);
     osg::ref_ptr<osg::Program> program = new osg::Program;
     program->addShader(new osg::Shader(osg::Shader::VERTEX, kVertex));
     program->addShader(new osg::Shader(osg::Shader::FRAGMENT, kFragment));
     state->setAttributeAndModes(program);
-    state->addUniform(new osg::Uniform("u_video", 0));
+    state->addUniform(new osg::Uniform("u_video", static_cast<int>(kVideoBackgroundTextureUnit)));
     state->setAttributeAndModes(new osg::Depth(osg::Depth::ALWAYS, 0.0, 1.0, false)); // no depth writes
     state->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
     addChild(geode);

@@ -20,20 +20,28 @@
 #include "scene/render/offscreen_renderer.hpp"
 
 #include "core/error.hpp"
+#include "scene/materials/material_program.hpp"
 #include "scene/render/headless_context.hpp"
 
 #include <osg/Camera>
 #include <osg/GL>
 #include <osg/Group>
 #include <osg/Image>
+#include <osg/NodeVisitor>
+#include <osg/Program>
 #include <osg/State>
 #include <osg/Texture2D>
+#include <osg/observer_ptr>
 #include <osgViewer/Viewer>
 
 #include <opencv2/core.hpp>
 
+#include <cctype>
 #include <chrono>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #ifndef GL_RGBA32F
 #define GL_RGBA32F 0x8814
@@ -87,6 +95,42 @@ osg::ref_ptr<osg::Texture2D> targetTexture(int width, int height, GLint internal
     return texture;
 }
 
+// Every osg::Program bound anywhere in a graph, hidden nodes included.
+class ProgramCollector : public osg::NodeVisitor {
+public:
+    ProgramCollector() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) { setNodeMaskOverride(~0u); }
+    void apply(osg::Node& node) override {
+        if (osg::StateSet* state = node.getStateSet()) {
+            if (auto* program = dynamic_cast<osg::Program*>(state->getAttribute(osg::StateAttribute::PROGRAM)))
+                programs.push_back(program);
+        }
+        traverse(node);
+    }
+    std::vector<osg::Program*> programs;
+};
+
+// The compile log of each shader of `program` that failed, file names restored where the shader
+// came from buildProgram.
+std::string compileLogs(const osg::Program& program, osg::State& state) {
+    std::string logs;
+    for (unsigned i = 0; i < program.getNumShaders(); ++i) {
+        const osg::Shader* shader = program.getShader(i);
+        const osg::Shader::PerContextShader* compiled = shader->getPCS(state);
+        std::string log;
+        if (compiled == nullptr || compiled->isCompiled() || !compiled->getInfoLog(log)) continue;
+        ShaderSource source;
+        std::string files;
+        if (shader->getUserValue(kShaderFilesUserValue, files)) {
+            std::istringstream lines(files);
+            for (std::string file; std::getline(lines, file);) source.files.push_back(file);
+        }
+        std::string stage = shader->getTypename(); // "VERTEX", "FRAGMENT", …
+        for (char& c : stage) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        logs += stage + " shader does not compile:\n" + explainCompileLog(source, log);
+    }
+    return logs;
+}
+
 } // namespace
 
 struct OffscreenRenderer::Impl {
@@ -95,6 +139,7 @@ struct OffscreenRenderer::Impl {
     Impl(int w, int h);
     cv::Mat render(Target target);
     void attach(Target target);
+    void checkPrograms();
     osg::State* state() { return viewer->getCamera()->getGraphicsContext()->getState(); }
 
     int width;
@@ -108,6 +153,8 @@ struct OffscreenRenderer::Impl {
     osg::ref_ptr<osgViewer::Viewer> viewer;
     Target attached = Target::Rgba8;
     RenderTiming timing;
+    // Programs already compiled and linked here (observed: a freed one's address may come back).
+    std::map<const osg::Program*, osg::observer_ptr<osg::Program>> checked_programs;
 };
 
 namespace {
@@ -156,6 +203,34 @@ OffscreenRenderer::Impl::Impl(int w, int h)
         throw Error("OffscreenRenderer: the OSG viewer could not be realized on the EGL context");
 }
 
+// OSG compiles and links programs lazily in the draw and, when that fails, only warns and draws
+// with fixed function. Every program of the scene is compiled and linked here (those the draw
+// skipped too) and a failure becomes an Error naming the material and variant with the GLSL log.
+void OffscreenRenderer::Impl::checkPrograms() {
+    osg::Node* scene = viewer->getSceneData();
+    if (scene == nullptr) return;
+    ProgramCollector collector;
+    scene->accept(collector);
+    osg::State& gl_state = *state();
+    for (osg::Program* program : collector.programs) {
+        const auto known = checked_programs.find(program);
+        if (known != checked_programs.end() && known->second.get() == program) continue;
+        program->compileGLObjects(gl_state);
+        const osg::Program::PerContextProgram* linked = program->getPCP(gl_state);
+        if (linked != nullptr && !linked->isLinked()) {
+            const std::string name = program->getName().empty() ? "an unnamed program" : program->getName();
+            std::string log = compileLogs(*program, gl_state);
+            if (log.empty()) {
+                std::string link_log;
+                linked->getInfoLog(link_log);
+                log = "program does not link:\n" + link_log;
+            }
+            throw Error("OffscreenRenderer: " + name + ": " + log);
+        }
+        checked_programs[program] = program;
+    }
+}
+
 void OffscreenRenderer::Impl::attach(Target target) {
     if (target == attached) return;
     osg::Camera* camera = viewer->getCamera();
@@ -175,6 +250,7 @@ cv::Mat OffscreenRenderer::Impl::render(Target target) {
     const auto frame_start = Clock::now();
     viewer->frame();
     const double frame_ms = millisecondsBetween(frame_start, Clock::now());
+    checkPrograms(); // after the frame: the draw compiled what it used, the state is set up
 
     if (image.reads == reads_before)
         throw Error("OffscreenRenderer: OSG drew no frame (the viewer is done or has no scene)");

@@ -40,7 +40,9 @@ public:
     void setCamera(const osg::Matrixd& view, const osg::Matrixd& projection);
     void setClearColor(const osg::Vec4& rgba);
 
-    // Renders one frame. The image is top row first (as files and OpenCV expect).
+    // Renders one frame. The image is top row first (as files and OpenCV expect). Throws
+    // lumis::Error, and returns no image, when a GLSL program in the scene does not compile or
+    // link (the message names the material and variant, see variantName, with the GLSL log).
     cv::Mat renderRgba8();   // CV_8UC4, R, G, B, A, what the framebuffer holds (sRGB-encoded if the
                              // shaders encode)
     cv::Mat renderRgbaFloat(); // CV_32FC4 from a float colour buffer (linear HDR shader output)
