@@ -23,7 +23,7 @@ namespace {
 
 constexpr const char* kCubemapUsage =
     "usage: lumis cubemap PANO --size N --out DIR [--cross]\n"
-    "  --size N    face size in pixels (each face is N x N), 1 to 4096\n"
+    "  --size N    face size in pixels (each face is N x N), 1 to 4096 (about 8.5 GB of memory at 4096)\n"
     "  --out DIR   folder for px, nx, py, ny, pz, nz (.exr for HDR input, .png otherwise); created if missing\n"
     "  --cross     also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)\n"
     "  the files replace the old ones together: a failure leaves the previous set\n";
@@ -57,8 +57,8 @@ int cubemapCommand(std::span<char* const> args)
             std::fputs(kCubemapUsage, stdout);
             return 0;
         } else if (a == "--size") {
-            // kMaxCubeFaceSize bounds the memory: about 2.7 GB at 4096 (6 float faces, the table
-            // and the encoded files), 10.8 GB at 8192.
+            // kMaxCubeFaceSize bounds the memory. Measured peak (1024x512 EXR, all faces and
+            // their encoded files held until the set is renamed): 2.2 GB at 2048, 8.5 GB at 4096.
             if (k + 1 >= args.size() || !parseWholeNumber(args[++k], size) || size < 1 || size > kMaxCubeFaceSize)
                 return usageError("cubemap", "--size needs a face size in pixels (1 to " + std::to_string(kMaxCubeFaceSize) + ")",
                                   kCubemapUsage);
