@@ -141,12 +141,10 @@ Frame readImageFrame(const std::string& path)
         frame.format = PixelFormat::RgbFloat;
     } else {
         // The header's size is checked before decoding, as readLinearImage does.
-        const std::string bytes = readFileBytes(path, kMaxImageFileBytes, "image");
-        checkImageDimensions(readImageDimensions(bytes, path), path);
+        checkImageDimensions(readImageDimensions(readFileBytes(path, kMaxImageFileBytes, "image"), path), path);
         cv::Mat bgr;
         try {
-            bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
-                               cv::IMREAD_COLOR);
+            bgr = cv::imread(path, cv::IMREAD_COLOR);
         } catch (const cv::Exception& e) {
             throw Error(path + ": cannot decode the image (" + e.what() + ")");
         }

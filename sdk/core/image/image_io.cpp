@@ -112,15 +112,16 @@ LinearImage readLinearImage(const std::string& path)
     enableOpenExr();
     limitOpenCvPixels();
 
+    // Decoded from the path, not from `bytes`: OpenCV's EXR decoder cannot read memory and would
+    // copy the buffer to a temporary file first. The file was just checked; OpenCV's own pixel
+    // limit guards a file swapped in between.
+    std::string().swap(bytes);
     cv::Mat raw;
     try {
-        const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1,
-                              const_cast<char*>(bytes.data())); // imdecode only reads it
-        raw = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
+        raw = cv::imread(path, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
         throw Error("cannot decode image '" + path + "': " + e.what());
     }
-    std::string().swap(bytes); // the encoded file is not needed once decoded
     if (raw.empty())
         throw Error("cannot decode image '" + path +
                     "': not a supported image format (EXR, HDR, PNG, JPEG, ...) or the file is corrupt");
