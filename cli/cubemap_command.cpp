@@ -28,6 +28,8 @@ constexpr const char* kCubemapUsage =
     "  --cross     also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)\n"
     "  the files replace the old ones together: a failure leaves the previous set\n";
 
+static_assert(kMaxCubeFaceSize == 4096, "the --size help text names the face-size limit");
+
 constexpr std::array<const char*, kCubeFaces> kFaceNames = {"px", "nx", "py", "ny", "pz", "nz"};
 
 // Horizontal cross, 4 × 3 faces: cell (column, row) of each face.
