@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<opencv_storage>
+<projection>equidistant</projection>
+<width>1280</width>
+<height>720</height>
+<blend_band_deg>10.</blend_band_deg>
+<lenses>
+  <_>
+    <centre_x>9.5950000000000000e+02</centre_x>
+    <centre_y>3.5950000000000000e+02</centre_y>
+    <radius>3.0079999999999995e+02</radius>
+    <fov_deg>190.</fov_deg>
+    <yaw_deg>0.</yaw_deg>
+    <pitch_deg>0.</pitch_deg>
+    <roll_deg>90.</roll_deg></_>
+  <_>
+    <centre_x>3.1950000000000000e+02</centre_x>
+    <centre_y>3.5950000000000000e+02</centre_y>
+    <radius>3.0079999999999995e+02</radius>
+    <fov_deg>190.</fov_deg>
+    <yaw_deg>180.</yaw_deg>
+    <pitch_deg>0.</pitch_deg>
+    <roll_deg>-90.</roll_deg></_></lenses>
+</opencv_storage>

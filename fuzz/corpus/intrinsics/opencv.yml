@@ -1,0 +1,17 @@
+%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 500., 0., 3.1950000000000000e+02, 0., 510.,
+       2.3950000000000000e+02, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 5
+   cols: 1
+   dt: d
+   data: [ 1.0000000000000001e-01, -5.0000000000000003e-02,
+       1.0000000000000000e-03, 2.0000000000000000e-03,
+       1.0000000000000000e-02 ]
