@@ -110,10 +110,14 @@ void CubeMapBuilder::prepare(int width, int height, int size)
                                                    bilinear_begin_[static_cast<std::size_t>(face)]);
         remap_xy_[static_cast<std::size_t>(face)].release();
         remap_fraction_[static_cast<std::size_t>(face)].release();
-        if (2 * taps > per_face) // BORDER_WRAP wraps the columns across the seam; rows are clamped
+        if (2 * taps > per_face) { // BORDER_WRAP wraps the columns across the seam; rows are clamped
             cv::convertMaps(map_x, map_y, remap_xy_[static_cast<std::size_t>(face)],
                             remap_fraction_[static_cast<std::size_t>(face)], CV_16SC2);
+            // The face is looked up by remap: its taps (24 bytes a texel) are not needed.
+            bilinear_.resize(static_cast<std::size_t>(bilinear_begin_[static_cast<std::size_t>(face)]));
+        }
     }
+    bilinear_.shrink_to_fit();
     bilinear_begin_[kCubeFaces] = static_cast<std::int32_t>(bilinear_.size());
 }
 

@@ -15,8 +15,9 @@ namespace lumis {
 
 // Largest face size the builder accepts. A 4096² face samples a 16384×8192 panorama at one texel
 // per pixel, more than the largest panorama lumis reads (kMaxImagePixels, 64 Mpx ≈ 11585×5793),
-// so larger faces only interpolate; memory grows with 6·N² (10.8 GB measured at 8192, about a
-// quarter of that at 4096), which is what the limit bounds.
+// so larger faces only interpolate. Memory grows with 6·N² (about 57 bytes a texel with two
+// threads: 1.4 GB measured at 2048, so about 6 GB at 4096; 10.8 GB was measured at 8192 before the
+// limit), which is what the limit bounds.
 inline constexpr int kMaxCubeFaceSize = 4096;
 
 enum class CubeMapFormat {
