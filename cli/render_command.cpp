@@ -31,6 +31,9 @@ constexpr const char* kRenderUsage =
     "  both files replace their old versions together, and never an input (exit 2 if they would)\n";
 
 constexpr std::array<std::string_view, 4> kImageExtensions = {".png", ".exr", ".jpg", ".hdr"};
+// Entries of the material folder compared against the outputs (a folder that large is not a
+// material library; the check then covers its first entries).
+constexpr std::size_t kMaxMaterialEntriesChecked = 10000;
 
 // Every file the render reads: none may be replaced by what it writes.
 void addSceneInputs(OutputPlan& plan, const ArScene& scene)
@@ -40,11 +43,11 @@ void addSceneInputs(OutputPlan& plan, const ArScene& scene)
     plan.addInput(scene.panorama, "the scene's panorama");
     for (const SceneObject& object : scene.objects)
         plan.addInput(object.model, "the model of " + object.json_path);
-    // The material library (definitions and shaders), bounded in case it names a huge folder.
+    // The material library (definitions and shaders).
     std::error_code ec;
     std::size_t seen = 0;
     for (auto it = std::filesystem::recursive_directory_iterator(scene.materials, ec);
-         !ec && it != std::filesystem::recursive_directory_iterator() && seen < 10000; it.increment(ec), ++seen)
+         !ec && it != std::filesystem::recursive_directory_iterator() && seen < kMaxMaterialEntriesChecked; it.increment(ec), ++seen)
         if (it->is_regular_file(ec))
             plan.addInput(it->path().string(), "the material file");
 }
