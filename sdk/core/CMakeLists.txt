@@ -1,5 +1,6 @@
-# lumis::core — images, the sphere, light estimation, environment (IBL), capture, tracking and the
-# frame pipeline. GLM + OpenCV + V4L2 only: no OpenGL, no OSG.
+# lumis::core — images, the sphere, light estimation, environment (IBL), polarization, geometry,
+# capture, tracking, the frame pipeline and safe file I/O. GLM, OpenCV (with aruco), OpenMesh and
+# libv4l2 only: no OpenGL, no OSG.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco)
 find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED) # no version file is shipped (NOTES-deps.md)
