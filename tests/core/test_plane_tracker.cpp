@@ -47,6 +47,7 @@ TEST(PlaneTracker, FloorInThreeOverlappingFramesIsOnePlaneWithTheUnionExtent)
     EXPECT_LT(std::acos(std::min(1.0, floor.normal.z)) * 180 / std::numbers::pi, 0.5);
     EXPECT_LT(std::abs(floor.offset), 0.002);
     EXPECT_EQ(floor.type, lumis::PlaneType::HorizontalUp);
+    EXPECT_EQ(floor.role, lumis::PlaneRole::Floor); // merging keeps the role detection gave
     EXPECT_NEAR(floor.rms_distance, 0.005, 0.001);
     EXPECT_GT(floor.inliers, 11000);
 }

@@ -73,7 +73,9 @@ Plane mergePlanes(const Plane& a, const Plane& b, double angle_tolerance_deg)
     hull.insert(hull.end(), b.polygon_world.begin(), b.polygon_world.end());
     const long long total = static_cast<long long>(a.inliers) + b.inliers;
     const int inliers = static_cast<int>(std::min<long long>(total, std::numeric_limits<int>::max()));
-    return planeFromStatistics(mean, cov, inliers, a.normal, hull, angle_tolerance_deg);
+    Plane merged = planeFromStatistics(mean, cov, inliers, a.normal, hull, angle_tolerance_deg);
+    merged.role = a.inliers >= b.inliers ? a.role : b.role; // the better-seen observation's role
+    return merged;
 }
 
 bool PlaneMap::samePlane(const Plane& a, const Plane& b) const
