@@ -126,7 +126,11 @@ void CubeMapBuilder::prepare(int width, int height, int size)
 void CubeMapBuilder::accumulate(const Panorama& pano, const std::array<bool, kCubeFaces>& faces)
 {
     const std::size_t texels = inverse_weight_.size();
-    const int stripes = std::clamp(cv::getNumThreads(), 1, 8);
+    // Each stripe keeps its own sums (12 bytes a texel): at most 1 GiB of them, so large faces
+    // on many-core machines use fewer stripes rather than 12 bytes a texel per core.
+    constexpr std::size_t kStripeSumBudget = std::size_t{1} << 30;
+    const auto affordable = static_cast<int>(std::clamp<std::size_t>(kStripeSumBudget / (texels * sizeof(cv::Vec3f)), 1, 8));
+    const int stripes = std::min(std::clamp(cv::getNumThreads(), 1, 8), affordable);
     sums_.resize(static_cast<std::size_t>(stripes));
     const auto* src = pano.rgb.ptr<cv::Vec3f>(0);
     const std::size_t n = spans_.size();

@@ -17,7 +17,7 @@ namespace lumis {
 // per pixel, more than the largest panorama lumis reads (kMaxImagePixels, 64 Mpx ≈ 11585×5793),
 // so larger faces only interpolate. Memory grows with 6·N² (about 57 bytes a texel with two
 // threads: 1.4 GB measured at 2048, so about 6 GB at 4096; 10.8 GB was measured at 8192 before the
-// limit), which is what the limit bounds.
+// limit), which is what the limit bounds. The per-thread sums are capped at 1 GiB in all.
 inline constexpr int kMaxCubeFaceSize = 4096;
 
 enum class CubeMapFormat {
