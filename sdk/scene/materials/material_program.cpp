@@ -9,6 +9,7 @@
 #include <osg/Shader>
 #include <osg/Texture2D>
 #include <osg/Uniform>
+#include <osg/ValueObject>
 
 #include <algorithm>
 #include <cctype>
@@ -105,7 +106,7 @@ void expand(const std::string& path, const std::string& material, ShaderSource& 
             std::error_code missing;
             if (!std::filesystem::exists(child, missing))
                 throw Error("material '" + material + "': " + path + ":" + std::to_string(number) + ": included file '" +
-                            *included + "' does not exist");
+                            (included->size() > 200 ? included->substr(0, 200) + "…" : *included) + "' does not exist");
             expand(child, material, out, stack);
             out.text += "#line " + std::to_string(number) + " " + std::to_string(index) + "\n";
         } else {

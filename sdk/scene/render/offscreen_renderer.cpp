@@ -31,6 +31,7 @@
 #include <osg/Program>
 #include <osg/State>
 #include <osg/Texture2D>
+#include <osg/ValueObject>
 #include <osg/observer_ptr>
 #include <osgViewer/Viewer>
 
