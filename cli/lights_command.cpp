@@ -89,7 +89,9 @@ nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double loa
           {"threshold", est.threshold},
           {"total_irradiance", est.total_irradiance},
           {"candidates", est.candidates},
-          {"nonfinite_pixels", est.nonfinite_pixels}}},
+          {"nonfinite_pixels", est.nonfinite_pixels},
+          {"negative_pixels", est.negative_pixels},
+          {"saturated_values", est.saturated_values}}},
         {"sh", shToJson(est.sh)},
         {"ambient_sh", shToJson(est.ambient_sh)},
         {"timing_ms", {{"total", est.time_ms}, {"load", load_ms}}},
@@ -103,6 +105,10 @@ void printTable(const Panorama& pano, const LightEstimate& est, double load_ms)
                 est.time_ms, load_ms);
     if (est.nonfinite_pixels > 0)
         std::printf("  %lld NaN/Inf pixels ignored\n", est.nonfinite_pixels);
+    if (est.negative_pixels > 0)
+        std::printf("  %lld pixels with a negative channel (clamped at 0)\n", est.negative_pixels);
+    if (est.saturated_values > 0)
+        std::printf("  %lld values beyond the float range stored as FLT_MAX\n", est.saturated_values);
     if (est.lights.empty())
         return;
     std::printf("  #   azimuth  elevation  radius   intensity  irradiance  colour (r g b)      softness  DoLP\n");

@@ -19,6 +19,13 @@ foreach(key direction azimuth_deg elevation_deg color intensity irradiance solid
     message(FATAL_ERROR "light field '${key}' missing: ${out}")
   endif()
 endforeach()
+# What the estimate had to clamp or ignore is counted, never silent.
+foreach(key nonfinite_pixels negative_pixels saturated_values)
+  string(JSON value ERROR_VARIABLE missing GET "${out}" detection ${key})
+  if(missing OR NOT value EQUAL 0)
+    message(FATAL_ERROR "detection.${key} missing or not 0 on a clean panorama: ${out}")
+  endif()
+endforeach()
 # The seam lamp is along −Y (data/panoramas/seam_lamp.json: direction_lumis (0, −0.978, 0.208)).
 string(JSON dy GET "${out}" lights 0 direction 1)
 string(JSON dz GET "${out}" lights 0 direction 2)
