@@ -203,6 +203,31 @@ TEST(GeometryHostileFiles, OffCountsAndIndicesAreBounded)
     EXPECT_EQ(m.triangles.size(), 2u);
 }
 
+TEST(GeometryHostileFiles, TheTightestValidFilesPassTheSizeBounds)
+{
+    // The bounds assume the shortest lines; a file that is exactly that short, without its last
+    // newline, is still read.
+    test::TempDir dir;
+    const std::string off = dir.file("tight.off");
+    writeFile(off, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+    EXPECT_EQ(readMesh(off).triangles.size(), 1u);
+    const std::string ply = dir.file("tight.ply");
+    writeFile(ply, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+    EXPECT_EQ(readMesh(ply).triangles.size(), 1u);
+    EXPECT_EQ(readPointCloud(ply).size(), 3u);
+    const std::string points = dir.file("tight_points.ply");
+    writeFile(points, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "end_header\n0 0 0\n1 0 0\n0 1 0");
+    EXPECT_EQ(readPointCloud(points).size(), 3u);
+    const std::string binary = dir.file("tight_binary.ply");
+    writeFile(binary, kBinaryHead + "element vertex 1\nproperty uchar x\nproperty uchar y\nproperty uchar z\nend_header\n" +
+                          std::string("\1\2\3"));
+    const PointCloud c = readPointCloud(binary);
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_EQ(c.points[0], glm::dvec3(1, 2, 3));
+}
+
 TEST(GeometryHostileFiles, ObjReferencesAreChecked)
 {
     test::TempDir dir;

@@ -111,8 +111,9 @@ Mesh readOff(const std::string& path, std::string_view bytes)
     if (counts.size() < 2 || counts.size() > 3 || !parseWhole(counts[0], nv) || !parseWhole(counts[1], nf) ||
         (counts.size() == 3 && !parseWhole(counts[2], ne)) || nv < 0 || nf < 0 || ne < 0)
         throw Error(where() + "expected the counts 'VERTICES FACES [EDGES]' as whole numbers >= 0");
-    // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n").
-    const auto left = static_cast<long long>(lines.left());
+    // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line at least 8 ("3 0 1 2\n"); the
+    // last newline may be missing.
+    const auto left = static_cast<long long>(lines.left()) + 1;
     if (nv > left / 6 || nf > (left - 6 * nv) / 8 || nv > INT_MAX)
         throw Error(where() + "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                     " faces, more than the " + std::to_string(left) + " bytes that follow can hold");

@@ -219,7 +219,8 @@ Header parseHeader(std::string_view bytes, const std::string& path)
     h.body_offset = pos;
     h.body_line = line_no;
 
-    std::size_t left = bytes.size() - pos;
+    // An ASCII file may lack its last newline: one byte of slack.
+    std::size_t left = bytes.size() - pos + (h.format == Format::Ascii ? 1 : 0);
     for (const Element& e : h.elements) {
         if (e.count == 0) continue;
         const std::size_t each = minimumItemBytes(e, h.format);
