@@ -179,13 +179,9 @@ Mesh readObj(const std::string& path, std::string_view bytes)
     std::vector<std::string_view> t;
     auto where = [&] { return path + ": OBJ line " + std::to_string(lines.number()) + ": "; };
     Mesh mesh;
-    std::vector<glm::dvec3> normals;
-    struct Corner {
-        long long v, n;
-        int line;
-    };
-    std::vector<Corner> corners;      // every face's corners, resolved at the end
-    std::vector<std::size_t> face_end; // one past each face's last corner
+    std::vector<glm::dvec3> normals, vertex_normal;
+    std::vector<char> has_normal;
+    std::vector<int> polygon;
     while (lines.nextTokens(t)) {
         if (t[0] == "v" || t[0] == "vn") {
             if (t.size() < 4) throw Error(where() + "'" + std::string(t[0]) + "' needs x y z");
@@ -200,42 +196,32 @@ Mesh readObj(const std::string& path, std::string_view bytes)
             checkVertex(p, mesh.vertices.size(), where());
             if (mesh.vertices.size() >= static_cast<std::size_t>(INT_MAX)) throw Error(where() + "too many vertices");
             mesh.vertices.push_back(p);
+            vertex_normal.emplace_back(0.0);
+            has_normal.push_back(0);
         } else if (t[0] == "f" || t[0] == "fo") {
+            // References are resolved as the face is read: to vertices and normals defined above it.
             if (t.size() < 4) throw Error(where() + "a face needs at least 3 vertices");
+            const auto nv = static_cast<long long>(mesh.vertices.size()), nn = static_cast<long long>(normals.size());
+            polygon.clear();
             for (std::size_t k = 1; k < t.size(); ++k) {
                 long long v = -1, n = -1;
-                if (!objReference(t[k], static_cast<long long>(mesh.vertices.size()), static_cast<long long>(normals.size()), v, n))
-                    throw Error(where() + "bad face reference '" + std::string(t[k]) + "'");
-                corners.push_back({v, n, lines.number()});
+                if (!objReference(t[k], nv, nn, v, n)) throw Error(where() + "bad face reference '" + std::string(t[k]) + "'");
+                if (v >= nv)
+                    throw Error(where() + "vertex " + std::to_string(v + 1) + " does not exist (" + std::to_string(nv) +
+                                " vertices so far)");
+                if (n >= nn)
+                    throw Error(where() + "normal " + std::to_string(n + 1) + " does not exist (" + std::to_string(nn) +
+                                " normals so far)");
+                if (n >= 0) {
+                    vertex_normal[static_cast<std::size_t>(v)] = normals[static_cast<std::size_t>(n)];
+                    has_normal[static_cast<std::size_t>(v)] = 1;
+                }
+                polygon.push_back(static_cast<int>(v));
             }
-            face_end.push_back(corners.size());
+            addPolygon(polygon, mesh);
         } // vt, g, o, s, usemtl, mtllib, l, p …: not geometry lumis uses
     }
     if (mesh.vertices.empty()) throw Error(path + ": the mesh has no vertices");
-    const auto nv = static_cast<long long>(mesh.vertices.size());
-    std::vector<glm::dvec3> vertex_normal(mesh.vertices.size(), glm::dvec3(0.0));
-    std::vector<char> has_normal(mesh.vertices.size(), 0);
-    std::vector<int> polygon;
-    std::size_t begin = 0;
-    for (const std::size_t end : face_end) {
-        polygon.clear();
-        for (std::size_t c = begin; c < end; ++c) {
-            const Corner& k = corners[c];
-            if (k.v >= nv)
-                throw Error(path + ": OBJ line " + std::to_string(k.line) + ": vertex " + std::to_string(k.v + 1) +
-                            " does not exist (" + std::to_string(nv) + " vertices)");
-            if (k.n >= static_cast<long long>(normals.size()))
-                throw Error(path + ": OBJ line " + std::to_string(k.line) + ": normal " + std::to_string(k.n + 1) +
-                            " does not exist (" + std::to_string(normals.size()) + " normals)");
-            if (k.n >= 0) {
-                vertex_normal[static_cast<std::size_t>(k.v)] = normals[static_cast<std::size_t>(k.n)];
-                has_normal[static_cast<std::size_t>(k.v)] = 1;
-            }
-            polygon.push_back(static_cast<int>(k.v));
-        }
-        addPolygon(polygon, mesh);
-        begin = end;
-    }
     // Normals only when every vertex has one: a partial set would not be "one per vertex".
     if (std::all_of(has_normal.begin(), has_normal.end(), [](char c) { return c != 0; })) mesh.normals = std::move(vertex_normal);
     return mesh;
