@@ -257,7 +257,7 @@ void readBody(const Header& h, std::string_view bytes, const std::string& path,
                 } while (row.find_first_not_of(" \t\r") == std::string_view::npos);
                 if (!want) continue;
                 const std::vector<std::string_view> t = splitTokens(row);
-                const std::string where = "line " + std::to_string(line_no) + ": ";
+                auto where = [&] { return "line " + std::to_string(line_no) + ": "; }; // built only for an error
                 item.values.assign(el.properties.size(), 0.0);
                 item.lists.resize(el.properties.size());
                 std::size_t k = 0;
@@ -265,18 +265,18 @@ void readBody(const Header& h, std::string_view bytes, const std::string& path,
                     const Property& prop = el.properties[p];
                     double v = 0.0;
                     if (k >= t.size() || !parseDouble(t[k++], v))
-                        throw fail(where + "bad or missing value for " + el.name + " property '" + prop.name + "'");
+                        throw fail(where() + "bad or missing value for " + el.name + " property '" + prop.name + "'");
                     item.values[p] = v;
                     item.lists[p].clear();
                     if (!prop.is_list) continue;
                     if (!isWholeCount(v) || v > static_cast<double>(t.size() - k))
-                        throw fail(where + "list count '" + std::string(t[k - 1]) + "' of " + el.name + " property '" +
+                        throw fail(where() + "list count '" + std::string(t[k - 1]) + "' of " + el.name + " property '" +
                                    prop.name + "' is not a whole number of the values on the line");
                     const auto n = static_cast<std::size_t>(v);
                     for (std::size_t j = 0; j < n; ++j) {
                         double x = 0.0;
                         if (!parseDouble(t[k++], x))
-                            throw fail(where + "bad list value '" + std::string(t[k - 1]) + "' of " + el.name +
+                            throw fail(where() + "bad list value '" + std::string(t[k - 1]) + "' of " + el.name +
                                        " property '" + prop.name + "'");
                         item.lists[p].push_back(x);
                     }

@@ -138,18 +138,18 @@ PointCloud readXyz(const std::string& path, std::string_view bytes, PointCloudRe
         if (hash != std::string_view::npos && readSensorComment(ply::splitTokens(line.substr(hash + 1)), cloud.sensor))
             cloud.sensor_known = true;
         if (t.empty()) continue;
-        const std::string where = path + ": line " + std::to_string(line_no) + ": ";
+        auto where = [&] { return path + ": line " + std::to_string(line_no) + ": "; }; // built only for an error
         if (t.size() != 3 && t.size() != 6)
-            throw Error(where + "expected 3 (x y z) or 6 (x y z nx ny nz) numbers, found " + std::to_string(t.size()));
+            throw Error(where() + "expected 3 (x y z) or 6 (x y z nx ny nz) numbers, found " + std::to_string(t.size()));
         if (columns == 0) {
             columns = t.size();
             if (columns == 6) lay.normal[0] = 3, lay.normal[1] = 4, lay.normal[2] = 5;
         }
         if (t.size() != columns)
-            throw Error(where + std::to_string(t.size()) + " numbers, earlier lines had " + std::to_string(columns));
+            throw Error(where() + std::to_string(t.size()) + " numbers, earlier lines had " + std::to_string(columns));
         values.assign(t.size(), 0.0);
         for (std::size_t i = 0; i < t.size(); ++i)
-            if (!ply::parseDouble(t[i], values[i])) throw Error(where + "'" + std::string(t[i]) + "' is not a number");
+            if (!ply::parseDouble(t[i], values[i])) throw Error(where() + "'" + std::string(t[i]) + "' is not a number");
         addVertex(values, lay, nullptr, cloud, rep);
     }
     return cloud;
