@@ -578,6 +578,7 @@ struct ResourceAccess {
     std::string asset_folder;
     bool allow_outside = false;
     std::string refused; // the first refusal, reported as the load's error
+    std::uint64_t image_pixels = 0; // declared so far, against kMaxGltfTotalImagePixels
     const tinygltf::Model* model = nullptr;
     std::string file;    // for messages
 
@@ -650,6 +651,13 @@ bool loadCheckedImage(tinygltf::Image* image, const int index, std::string* err,
         return refuse("declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
                       " pixels, more than the limit (" + std::to_string(kMaxGltfImageSide) + " a side, " +
                       std::to_string(kMaxGltfImagePixels) + " in all)");
+    }
+    // A PNG of 8192² black pixels compresses to a few hundred KB: the images of a small file
+    // could otherwise add up to many gigabytes.
+    access.image_pixels += std::uint64_t{declared->width} * declared->height;
+    if (access.image_pixels > kMaxGltfTotalImagePixels) {
+        return refuse("brings the images' pixels to more than the limit of " + std::to_string(kMaxGltfTotalImagePixels) +
+                      " in all");
     }
     return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
 }

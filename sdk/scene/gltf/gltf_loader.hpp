@@ -33,6 +33,7 @@ inline constexpr std::size_t kMaxGltfVertices = std::size_t{1} << 25;           
 inline constexpr std::size_t kMaxGltfIndices = std::size_t{1} << 27;              // 134 M in all primitives
 inline constexpr std::uint64_t kMaxGltfImagePixels = std::uint64_t{1} << 26;      // 67 M (8192²) per image
 inline constexpr std::uint32_t kMaxGltfImageSide = 16384;                          // pixels, either side
+inline constexpr std::uint64_t kMaxGltfTotalImagePixels = std::uint64_t{1} << 28; // 268 M in all images (1 GiB RGBA8)
 
 // Loads the default scene (or the first). Throws lumis::Error naming the file and what is wrong
 // (missing file, malformed JSON, truncated binary, missing buffer, unsupported primitive, a node

@@ -20,6 +20,7 @@ public:
         supportsExtension("glb", "glTF 2.0 binary");
         supportsOption("noZUp", "keep the asset's Y-up axes (default: turn Y-up into lumis' Z-up)");
         supportsOption("noTangents", "do not generate tangents that the asset lacks");
+        supportsOption("allowOutsideAssetFolder", "let buffer and image URIs leave the asset's folder");
     }
 
     const char* className() const override { return "lumis glTF 2.0 reader"; }
@@ -39,6 +40,7 @@ public:
             for (std::string word; words >> word;) {
                 if (word == "noZUp") load_options.z_up = false;
                 if (word == "noTangents") load_options.generate_tangents = false;
+                if (word == "allowOutsideAssetFolder") load_options.allow_outside_asset_folder = true;
             }
         }
         // Nothing may propagate into OSG, which does not expect exceptions; OSG prints the message.
