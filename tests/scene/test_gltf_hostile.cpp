@@ -235,6 +235,18 @@ TEST(GltfHostile, ImageDeclaringTooManyPixelsIsRefusedBeforeDecoding) {
     EXPECT_TRUE(contains(message, "image 0 declares 46340x23170 pixels")) << message;
 }
 
+TEST(GltfHostile, ImageInABufferViewPastItsBufferIsRefusedBeforeItIsRead) {
+    // tinygltf hands the image's bytes over without checking the view against the buffer.
+    std::string json = texturedAsset("x.png");
+    json.replace(json.find(R"({"uri": "x.png"})"), 16, R"({"bufferView": 1, "mimeType": "image/png"})");
+    json.replace(json.find(R"({"buffer": 0, "byteLength": 36})"), 31,
+                 R"({"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 30, "byteLength": 1000000})");
+    TempDir dir;
+    const std::string message = loadError(dir, "image_view.gltf", json);
+    EXPECT_TRUE(contains(message, "image_view.gltf")) << message;
+    EXPECT_TRUE(contains(message, "image 0 lies in bufferView 1, which runs past its buffer")) << message;
+}
+
 TEST(GltfHostile, ImageThatIsNeitherPngNorJpegIsRefused) {
     const std::vector<unsigned char> bmp = {'B', 'M', 0, 0, 0, 0, 0, 0, 0, 0, 54, 0, 0, 0};
     TempDir dir;
