@@ -107,7 +107,7 @@ int main(int argc, char** argv)
             continue;
         }
         t0 = std::chrono::steady_clock::now();
-        const lumis::MeshComparison comparison = lumis::compareMeshes(mesh, truth, {100000, 11});
+        const lumis::MeshComparison comparison = lumis::compareMeshes(mesh, truth, {100000, 11, {}});
         row("SDF + marching tetrahedra", grid, mesh.triangles.size(), comparison, time_s, seconds(t0));
     }
     return 0;

@@ -65,6 +65,18 @@ const char* typeName(PlaneType t)
     return "?";
 }
 
+const char* roleName(PlaneRole r)
+{
+    switch (r) {
+    case PlaneRole::Floor: return "floor";
+    case PlaneRole::Ceiling: return "ceiling";
+    case PlaneRole::Table: return "table";
+    case PlaneRole::Wall: return "wall";
+    case PlaneRole::Other: return "other";
+    }
+    return "?";
+}
+
 nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 } // namespace
@@ -112,23 +124,27 @@ int planesCommand(std::span<char* const> args)
             nlohmann::json polygon = nlohmann::json::array();
             for (const glm::dvec3& v : p.polygon_world)
                 polygon.push_back(vec(v));
-            list.push_back({{"type", typeName(p.type)}, {"normal", vec(p.normal)}, {"offset", p.offset}, {"centre", vec(p.centre)},
+            list.push_back({{"type", typeName(p.type)}, {"role", roleName(p.role)}, {"normal", vec(p.normal)}, {"offset", p.offset}, {"centre", vec(p.centre)},
                             {"extent", {p.extent.x, p.extent.y}}, {"inliers", p.inliers}, {"rms_distance", p.rms_distance},
                             {"polygon", polygon}});
         }
         std::cout << dumpFiniteJson({{"cloud", path}, {"points", cloud.size()}, {"skipped_nonfinite", report.skipped_nonfinite},
+                                     {"skipped_out_of_range", report.skipped_out_of_range}, {"sensor_known", cloud.sensor_known},
                                      {"planes", list}, {"time_ms", ms}},
                                     2, "lumis planes --json")
                   << '\n';
         return 0;
     }
-    std::printf("%s: %zu points (%lld non-finite skipped), %zu plane(s) in %.1f ms\n", path.c_str(), cloud.size(),
-                report.skipped_nonfinite, planes.size(), ms);
+    std::printf("%s: %zu points (%lld non-finite, %lld beyond ±1e9 m skipped), %zu plane(s) in %.1f ms\n",
+                path.c_str(), cloud.size(), report.skipped_nonfinite, report.skipped_out_of_range, planes.size(), ms);
+    if (!cloud.sensor_known)
+        std::printf("  no sensor position in the file: roles come from heights (docs/geometry.md); a 'sensor x y z' "
+                    "comment lets normals face the sensor\n");
     int n = 0;
     for (const Plane& p : planes)
-        std::printf("  %-2d %-15s normal (%.3f, %.3f, %.3f)  offset %8.4f m  centre (%.3f, %.3f, %.3f)  extent %.2f × %.2f m  "
+        std::printf("  %-2d %-7s %-15s normal (%.3f, %.3f, %.3f)  offset %8.4f m  centre (%.3f, %.3f, %.3f)  extent %.2f × %.2f m  "
                     "%d inliers, rms %.1f mm\n",
-                    ++n, typeName(p.type), p.normal.x, p.normal.y, p.normal.z, p.offset, p.centre.x, p.centre.y, p.centre.z,
+                    ++n, roleName(p.role), typeName(p.type), p.normal.x, p.normal.y, p.normal.z, p.offset, p.centre.x, p.centre.y, p.centre.z,
                     p.extent.x, p.extent.y, p.inliers, 1000.0 * p.rms_distance);
     return 0;
 }
@@ -197,12 +213,13 @@ int meshCommand(std::span<char* const> args)
     } else {
         writeMesh(out, mesh);
     }
-    std::printf("%s: %zu points (%lld non-finite skipped, %zu without a normal) → %zu vertices, %zu triangles at %.3f m voxels\n"
-                "  normals %.1f ms, signed distance %.1f ms (%zu samples, %zu conflicting: thin parts), surface %.1f ms "
-                "(%zu cells left out: holes)\n  %s\n",
-                path.c_str(), cloud.size(), read.skipped_nonfinite, undefined, mesh.vertices.size(), mesh.triangles.size(),
-                sdf.voxel_size, normals_ms, sdf_ms, sdf_report.samples, sdf_report.conflicting, mc_ms, surface.cells_skipped,
-                out.c_str());
+    std::printf("%s: %zu points (%lld non-finite, %lld beyond ±1e9 m skipped, %zu without a normal) → %zu vertices, "
+                "%zu triangles at %.3f m voxels\n"
+                "  normals %.1f ms, signed distance %.1f ms (%zu samples, %zu conflicting: thin parts, %zu points beyond the "
+                "grid), surface %.1f ms (%zu cells left out: holes)\n  %s\n",
+                path.c_str(), cloud.size(), read.skipped_nonfinite, read.skipped_out_of_range, undefined,
+                mesh.vertices.size(), mesh.triangles.size(), sdf.voxel_size, normals_ms, sdf_ms, sdf_report.samples,
+                sdf_report.conflicting, sdf_report.points_out_of_range, mc_ms, surface.cells_skipped, out.c_str());
     return 0;
 }
 

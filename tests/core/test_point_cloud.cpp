@@ -94,6 +94,22 @@ TEST(PointCloud, XyzRoundTripIsExact)
     EXPECT_TRUE(lumis::readPointCloud(dir.file("p.xyz")).normals.empty());
 }
 
+TEST(PointCloud, AnUnknownSensorStaysUnknownThroughAFile)
+{
+    lumis::test::TempDir dir;
+    lumis::PointCloud c = sampleCloud();
+    c.sensor_known = true;
+    for (const char* name : {"known.ply", "known.xyz"}) {
+        lumis::writePointCloud(dir.file(name), c);
+        EXPECT_TRUE(lumis::readPointCloud(dir.file(name)).sensor_known) << name;
+    }
+    c.sensor_known = false; // saved and read back, it must not become a sensor at (0, 0, 0)
+    for (const char* name : {"unknown.ply", "unknown.xyz"}) {
+        lumis::writePointCloud(dir.file(name), c);
+        EXPECT_FALSE(lumis::readPointCloud(dir.file(name)).sensor_known) << name;
+    }
+}
+
 TEST(PointCloud, AsciiPlySkipsOtherPropertiesAndElementsAndCountsNaN)
 {
     lumis::test::TempDir dir;

@@ -208,9 +208,11 @@ void writePointCloud(const std::string& path, const PointCloud& cloud)
     std::ostringstream head;
     head.precision(17);
     if (ext == "ply") {
-        head << "ply\nformat binary_little_endian 1.0\ncomment written by lumis\n"
-             << "comment sensor " << s.x << ' ' << s.y << ' ' << s.z << "\nelement vertex " << n
-             << "\nproperty double x\nproperty double y\nproperty double z\n";
+        // The sensor line only when it is known: read back, it would claim a sensor at the origin.
+        head << "ply\nformat binary_little_endian 1.0\ncomment written by lumis\n";
+        if (cloud.sensor_known)
+            head << "comment sensor " << s.x << ' ' << s.y << ' ' << s.z << '\n';
+        head << "element vertex " << n << "\nproperty double x\nproperty double y\nproperty double z\n";
         if (!cloud.normals.empty()) head << "property float nx\nproperty float ny\nproperty float nz\n";
         if (!cloud.colors.empty()) head << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
         head << "end_header\n";
@@ -226,8 +228,9 @@ void writePointCloud(const std::string& path, const PointCloud& cloud)
                 }
         }
     } else if (ext == "xyz") {
-        head << "# written by lumis: x y z" << (cloud.normals.empty() ? "" : " nx ny nz") << "\n# sensor " << s.x
-             << ' ' << s.y << ' ' << s.z << '\n';
+        head << "# written by lumis: x y z" << (cloud.normals.empty() ? "" : " nx ny nz") << '\n';
+        if (cloud.sensor_known)
+            head << "# sensor " << s.x << ' ' << s.y << ' ' << s.z << '\n';
         for (std::size_t i = 0; i < n; ++i) {
             const glm::dvec3& p = cloud.points[i];
             head << p.x << ' ' << p.y << ' ' << p.z;
