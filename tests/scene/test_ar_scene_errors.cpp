@@ -174,8 +174,6 @@ TEST_F(SceneFile, HostileSizesAndDepthsAreRefusedBeforeParsing)
     // Brackets inside strings are text, not nesting.
     EXPECT_NO_THROW(lumis::loadArScene(write(scene(R"({"model": "sphere.glb", "description": ")" + std::string(100, '[') + R"("})")),
                                        kMaterials));
-    EXPECT_EQ(lumis::jsonNestingDepth(R"({"a": "[[[\"[[", "b": [[1]]})", 32), 3);
-    EXPECT_EQ(lumis::jsonNestingDepth(std::string(40, '{'), 32), 33);
 
     // A file over the limit is not read.
     std::string big = scene();

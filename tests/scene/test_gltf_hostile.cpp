@@ -155,12 +155,6 @@ TEST(GltfHostile, DeeplyNestedExtrasAreRefusedBeforeParsing) {
     EXPECT_NO_THROW(lumis::loadGltf((dir / "shallow.gltf").string()));
 }
 
-TEST(GltfHostile, NestingDepthScanIgnoresBracketsInStrings) {
-    EXPECT_EQ(lumis::jsonNestingDepth(R"({"a": "[[[[{{{{", "b": [1, [2]]})", 100), 3u);
-    EXPECT_EQ(lumis::jsonNestingDepth(R"(["\"[[[", "\\", [[]]])", 100), 3u);
-    EXPECT_EQ(lumis::jsonNestingDepth("42", 100), 0u);
-    EXPECT_GT(lumis::jsonNestingDepth(std::string(1000, '['), 10), 10u); // stops early, unbalanced
-}
 
 // ---------------------------------------------------------------------------------------------
 // URIs stay in the asset's folder.

@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -19,7 +20,7 @@ namespace lumis {
 // allocated. A scene file is a page of JSON; its camera is what the renderer allocates (three
 // float RGB buffers and a depth buffer per pass: ~230 bytes a pixel in all).
 inline constexpr std::uintmax_t kMaxArSceneFileBytes = 4u << 20; // 4 MiB of JSON
-inline constexpr int kMaxArSceneJsonDepth = 32;                  // nested arrays/objects
+inline constexpr std::size_t kMaxArSceneJsonDepth = 32;                  // nested arrays/objects
 inline constexpr int kMaxArSceneObjects = 256;                   // each loads a glTF model
 inline constexpr int kMaxArCameraSide = 8192;                    // camera width and height, pixels
 inline constexpr long long kMaxArCameraPixels = 32ll << 20;      // width × height (~7.5 GB at 16384²)

@@ -5,33 +5,6 @@
 
 namespace lumis {
 
-int jsonNestingDepth(std::string_view text, int max_depth)
-{
-    int depth = 0, deepest = 0;
-    bool in_string = false, escaped = false;
-    for (const char c : text) {
-        if (in_string) {
-            if (escaped)
-                escaped = false;
-            else if (c == '\\')
-                escaped = true;
-            else if (c == '"')
-                in_string = false;
-            continue;
-        }
-        if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            deepest = std::max(deepest, ++depth);
-            if (deepest > max_depth)
-                return max_depth + 1;
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return deepest;
-}
-
 namespace {
 
 // Edit distance counting insertions, deletions, substitutions and swaps of neighbours ("modle")

@@ -2,15 +2,15 @@
 // Checks on JSON text that come before and beside parsing it: a nesting-depth bound (a parser
 // recurses once per level, so 200 000 '[' would overflow its stack) and the nearest known key,
 // for an error that says what a misspelt key was meant to be.
+#include "core/io/json_nesting.hpp"
+
 #include <span>
 #include <string>
 #include <string_view>
 
 namespace lumis {
 
-// The deepest nesting of arrays and objects in `text` (brackets inside strings do not count).
-// Stops counting, and returns max_depth + 1, as soon as the text goes deeper than `max_depth`.
-int jsonNestingDepth(std::string_view text, int max_depth);
+// jsonNestingDepth (the JSON depth check) is in core/io/json_nesting.hpp.
 
 // The entry of `known` with the smallest edit distance to `key`, or "" when none is close
 // enough to be a likely misspelling (at most a third of the key's length, at least 1, at most 3).

@@ -2,6 +2,8 @@
 // Checks the glTF loader makes before a byte reaches tinygltf (docs/reliability.md): how deeply
 // the JSON nests (tinygltf and nlohmann recurse once per level), whether an asset's URI stays in
 // the asset's folder, and the pixel size a PNG or JPEG header declares (before stb decodes it).
+#include "core/io/json_nesting.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -10,10 +12,7 @@
 
 namespace lumis {
 
-// The deepest nesting of arrays and objects in `json` (0 for a scalar), found by scanning the
-// text once without recursion; brackets inside strings (with their escapes) do not count.
-// Stops early and returns a value above `stop_above` as soon as the depth passes it.
-std::size_t jsonNestingDepth(std::string_view json, std::size_t stop_above);
+// jsonNestingDepth (the JSON depth check) is in core/io/json_nesting.hpp.
 
 // Where a file an asset refers to lives: `candidate` (already joined to the asset's folder) if
 // its weakly canonical path, symbolic links resolved, lies inside `asset_folder`; nothing when
