@@ -86,6 +86,31 @@ TEST(HostileCalibration, RowsTimesColsDoesNotOverflow)
     EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(negative); }), "at least 1"));
 }
 
+// Found by fuzzing (fuzz/regressions/intrinsics, dual_fisheye): OpenCV threw cv::Exception or
+// std::length_error past the loader, crashed on a NUL byte, or allocated rows × cols before
+// reading 'data'.
+TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
+{
+    lumis::test::TempDir dir;
+    const std::string sequence = writeFile(dir, "seq.yml", "%YAML:1.0\n- 1\n");
+    const std::string seq_error = errorOf([&] { lumis::readCameraIntrinsics(sequence); });
+    EXPECT_TRUE(contains(seq_error, "seq.yml")) << seq_error;
+    const std::string lens_sequence = writeFile(dir, "lens.yml", "%YAML:1.0\n- radius: 300\n");
+    const std::string lens_error = errorOf([&] { lumis::readDualFisheyeCalibration(lens_sequence); });
+    EXPECT_TRUE(contains(lens_error, "lens.yml")) << lens_error;
+
+    const std::string nul = writeFile(dir, "nul.xml", std::string("<?xml version=\0\0\"1.0\"?>\n<opencv_storage>\n", 45));
+    const std::string nul_error = errorOf([&] { lumis::readCameraIntrinsics(nul); });
+    EXPECT_TRUE(contains(nul_error, "NUL byte at offset 14")) << nul_error;
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readDualFisheyeCalibration(nul); }), "NUL byte"));
+
+    const std::string huge = writeFile(dir, "huge.yml", "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
+                                                        "camera_matrix: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n"
+                                                        "   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n");
+    const std::string huge_error = errorOf([&] { lumis::readCameraIntrinsics(huge); });
+    EXPECT_TRUE(contains(huge_error, "declares 65536x65536 but holds 9 numbers")) << huge_error;
+}
+
 lumis::Frame mjpegFrame(const std::string& bytes, int width, int height)
 {
     lumis::Frame frame;

@@ -222,11 +222,8 @@ void validate(const DualFisheyeCalibration& c, const std::string& source)
     }
 }
 
-DualFisheyeCalibration readDualFisheyeCalibration(const std::string& path)
+static DualFisheyeCalibration parseDualFisheyeCalibration(const cv::FileStorage& fs, const std::string& path)
 {
-    cv::FileStorage fs;
-    openCalibrationFile(path, "dual-fisheye calibration file", fs); // bounded size and nesting
-
     const cv::FileNode root = fs.root();
     const cv::FileNode projection = root["projection"];
     if (!projection.isNone() && (!projection.isString() || projection.string() != "equidistant"))
@@ -245,6 +242,13 @@ DualFisheyeCalibration readDualFisheyeCalibration(const std::string& path)
         c.lens[static_cast<std::size_t>(k)] = readLens(lenses[k], k, path);
     validate(c, path);
     return c;
+}
+
+DualFisheyeCalibration readDualFisheyeCalibration(const std::string& path)
+{
+    // Bounded size and nesting; OpenCV's exceptions on a file of the wrong shape name the file.
+    return readCalibrationFile(path, "dual-fisheye calibration file",
+                               [&](const cv::FileStorage& fs) { return parseDualFisheyeCalibration(fs, path); });
 }
 
 void writeDualFisheyeCalibration(const std::string& path, const DualFisheyeCalibration& c)

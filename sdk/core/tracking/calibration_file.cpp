@@ -108,6 +108,10 @@ void openCalibrationFile(const std::string& path, std::string_view what, cv::Fil
     const std::string name = std::string(what) + " '" + path + "'";
     if (bytes.find_first_not_of(" \t\r\n") == std::string::npos)
         throw Error("cannot read the " + name + ": the file is empty");
+    // A text format holds no NUL: OpenCV's XML parser reads past one (a crash found by fuzzing).
+    if (const std::size_t nul = bytes.find('\0'); nul != std::string::npos)
+        throw Error("cannot read the " + name + ": a NUL byte at offset " + std::to_string(nul) +
+                    ": not a YAML, XML or JSON text file");
     const int depth = markupNestingDepth(bytes);
     if (depth > kMaxCalibrationNesting)
         throw Error("cannot read the " + name + ": it nests " + std::to_string(depth) + " levels deep, more than " +
@@ -117,6 +121,8 @@ void openCalibrationFile(const std::string& path, std::string_view what, cv::Fil
             throw Error("cannot read the " + name + ": not a readable OpenCV YAML, XML or JSON file");
     } catch (const cv::Exception& e) {
         throw Error("cannot read the " + name + ": not a readable OpenCV YAML, XML or JSON file (" + e.err + ")");
+    } catch (const std::exception& e) { // OpenCV's parsers also throw std::length_error and kin
+        throw Error("cannot read the " + name + ": not a readable OpenCV YAML, XML or JSON file (" + e.what() + ")");
     }
 }
 

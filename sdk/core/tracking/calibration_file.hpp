@@ -2,7 +2,12 @@
 // Opening a calibration file (camera intrinsics, dual-fisheye) for OpenCV's FileStorage safely:
 // its parsers recurse once per nesting level and crash on deep nesting, so the size and the
 // nesting depth are bounded before OpenCV sees a byte (docs/reliability.md).
+#include "core/error.hpp"
+
+#include <opencv2/core.hpp> // cv::Exception
 #include <opencv2/core/persistence.hpp>
+
+#include <exception>
 
 #include <cstdint>
 #include <string>
@@ -24,5 +29,28 @@ int markupNestingDepth(std::string_view text);
 // kMaxCalibrationNesting) and opens it from memory into `fs` (an out parameter: a copied
 // FileStorage shares its parser state). Throws lumis::Error naming `what` and the path.
 void openCalibrationFile(const std::string& path, std::string_view what, cv::FileStorage& fs);
+
+// Opens `path` as openCalibrationFile does and returns `read(fs)`. What OpenCV's FileNode
+// accessors throw on a file of the wrong shape (a root that is a sequence, a value of the wrong
+// type: cv::Exception, std::length_error…) becomes a lumis::Error naming `what` and the path.
+template <typename Read>
+auto readCalibrationFile(const std::string& path, std::string_view what, Read&& read)
+{
+    cv::FileStorage fs;
+    openCalibrationFile(path, what, fs);
+    const auto fail = [&](const char* reason) {
+        return Error("cannot read the " + std::string(what) + " '" + path + "': not a calibration file OpenCV can walk (" +
+                     reason + ")");
+    };
+    try {
+        return read(fs);
+    } catch (const Error&) {
+        throw;
+    } catch (const cv::Exception& e) {
+        throw fail(e.err.c_str());
+    } catch (const std::exception& e) {
+        throw fail(e.what());
+    }
+}
 
 } // namespace lumis

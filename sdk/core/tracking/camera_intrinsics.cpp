@@ -62,6 +62,16 @@ cv::Mat readMatrix(const cv::FileNode& node, const std::string& what, const std:
                            std::to_string(static_cast<int>(rows)) + "x" + std::to_string(static_cast<int>(cols)));
         m = m.reshape(1, static_cast<int>(rows));
     } else if (node.isMap()) {
+        // !!opencv-matrix: OpenCV allocates rows × cols before it reads 'data', so a header of
+        // 65536 × 65536 would ask for 32 GB. The sizes must match the numbers actually there.
+        const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+        if (!rows.isInt() || !cols.isInt() || !data.isSeq())
+            fail(what, "'" + key + "' needs integer 'rows', 'cols' and a 'data' list");
+        const long long declared = static_cast<long long>(static_cast<int>(rows)) * static_cast<int>(cols);
+        if (static_cast<int>(rows) < 1 || static_cast<int>(cols) < 1 || declared != static_cast<long long>(data.size()))
+            fail(what, "'" + key + "' declares " + std::to_string(static_cast<int>(rows)) + "x" +
+                           std::to_string(static_cast<int>(cols)) + " but holds " + std::to_string(data.size()) +
+                           " numbers");
         try {
             node >> m;
         } catch (const cv::Exception& e) {
@@ -161,10 +171,8 @@ CameraIntrinsics CameraIntrinsics::scaledTo(int new_width, int new_height) const
     return out;
 }
 
-CameraIntrinsics readCameraIntrinsics(const std::string& path)
+static CameraIntrinsics parseCameraIntrinsics(const cv::FileStorage& fs, const std::string& path)
 {
-    cv::FileStorage fs;
-    openCalibrationFile(path, "camera calibration file", fs); // bounded size and nesting
 
     CameraIntrinsics c;
     std::string key;
@@ -195,6 +203,13 @@ CameraIntrinsics readCameraIntrinsics(const std::string& path)
     c.height = readSize(fs, "image_height", path);
     validateCameraIntrinsics(c, path);
     return c;
+}
+
+CameraIntrinsics readCameraIntrinsics(const std::string& path)
+{
+    // Bounded size and nesting; OpenCV's exceptions on a file of the wrong shape name the file.
+    return readCalibrationFile(path, "camera calibration file",
+                               [&](const cv::FileStorage& fs) { return parseCameraIntrinsics(fs, path); });
 }
 
 void writeCameraIntrinsics(const std::string& path, const CameraIntrinsics& c)
