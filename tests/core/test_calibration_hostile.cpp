@@ -99,10 +99,21 @@ TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
     const std::string lens_error = errorOf([&] { lumis::readDualFisheyeCalibration(lens_sequence); });
     EXPECT_TRUE(contains(lens_error, "lens.yml")) << lens_error;
 
-    const std::string nul = writeFile(dir, "nul.xml", std::string("<?xml version=\0\0\"1.0\"?>\n<opencv_storage>\n", 45));
+    constexpr char kNulXml[] = "<?xml version=\0\0\"1.0\"?>\n<opencv_storage>\n";
+    const std::string nul = writeFile(dir, "nul.xml", std::string(kNulXml, sizeof kNulXml - 1));
     const std::string nul_error = errorOf([&] { lumis::readCameraIntrinsics(nul); });
     EXPECT_TRUE(contains(nul_error, "NUL byte at offset 14")) << nul_error;
     EXPECT_TRUE(contains(errorOf([&] { lumis::readDualFisheyeCalibration(nul); }), "NUL byte"));
+
+    // OpenCV's YAML parser never returned on this 177-byte file (minimised): one document only.
+    const std::string hang = writeFile(dir, "hang.yml", "%YAML:1.0\n---%:1\n--,-\nr");
+    const std::string hang_error = errorOf([&] { lumis::readCameraIntrinsics(hang); });
+    EXPECT_TRUE(contains(hang_error, "line 2: '---' must stand alone")) << hang_error;
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readDualFisheyeCalibration(hang); }), "hang.yml"));
+    const std::string second = writeFile(dir, "two.yml", "%YAML:1.0\n---\nimage_width: 640\n---\nimage_width: 1\n");
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(second); }), "line 4: a second YAML document"));
+    const std::string directive = writeFile(dir, "dir.yml", "image_width: 640\n%YAML:1.0\n");
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(directive); }), "line 2: a '%' directive"));
 
     const std::string huge = writeFile(dir, "huge.yml", "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
                                                         "camera_matrix: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n"

@@ -92,6 +92,39 @@ int yamlDepth(std::string_view t)
     return deepest;
 }
 
+// OpenCV's YAML parser loops forever on some malformed multi-document text (a 177-byte file found
+// by fuzzing: "---%…" followed by a "--,-" line). A calibration file is one document: a %YAML
+// directive on the first line at most, then at most one "---" marker, alone on its line, before
+// any content. Returns what is wrong, or "" when the text keeps to that.
+std::string yamlDocumentProblem(std::string_view t)
+{
+    bool content_seen = false, marker_seen = false;
+    std::size_t line_start = 0;
+    for (int line = 1; line_start < t.size(); ++line) {
+        std::size_t end = t.find('\n', line_start);
+        if (end == std::string_view::npos)
+            end = t.size();
+        std::string_view l = t.substr(line_start, end - line_start);
+        while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t'))
+            l.remove_suffix(1);
+        const std::string where = "line " + std::to_string(line) + ": ";
+        if (!l.empty() && l.front() == '%') {
+            if (line != 1)
+                return where + "a '%' directive after the first line";
+        } else if (l.starts_with("---") || l.starts_with("...")) {
+            if (l.size() > 3 || l.front() == '.')
+                return where + "'" + std::string(l.substr(0, 3)) + "' must stand alone (one document per file)";
+            if (marker_seen || content_seen)
+                return where + "a second YAML document (one document per file)";
+            marker_seen = true;
+        } else if (l.find_first_not_of(" \t") != std::string_view::npos && l[l.find_first_not_of(" \t")] != '#') {
+            content_seen = true;
+        }
+        line_start = end + 1;
+    }
+    return "";
+}
+
 } // namespace
 
 int markupNestingDepth(std::string_view text)
@@ -112,6 +145,11 @@ void openCalibrationFile(const std::string& path, std::string_view what, cv::Fil
     if (const std::size_t nul = bytes.find('\0'); nul != std::string::npos)
         throw Error("cannot read the " + name + ": a NUL byte at offset " + std::to_string(nul) +
                     ": not a YAML, XML or JSON text file");
+    const std::size_t first = bytes.find_first_not_of(" \t\r\n");
+    if (bytes[first] != '<' && bytes[first] != '{') {
+        if (const std::string problem = yamlDocumentProblem(bytes); !problem.empty())
+            throw Error("cannot read the " + name + ": " + problem);
+    }
     const int depth = markupNestingDepth(bytes);
     if (depth > kMaxCalibrationNesting)
         throw Error("cannot read the " + name + ": it nests " + std::to_string(depth) + " levels deep, more than " +
