@@ -257,6 +257,8 @@ int compareCommand(std::span<char* const> args)
     TerminalProgress progress("compare", !json);
     if (progress.enabled())
         options.progress = [&progress](double done) { progress.fraction(done, "distances"); };
+    options.reconstruction_name = "the mesh '" + path + "'";
+    options.truth_name = "the ground truth '" + truth + "'";
     const MeshComparison c = compareMeshes(readMesh(path), readMesh(truth), options);
     progress.done();
     const DistanceStats& s = c.signed_to_truth;

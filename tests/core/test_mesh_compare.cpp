@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -311,6 +312,22 @@ TEST(MeshCompare, BadMeshesThrow)
     bad.triangles[1][2] = 17;
     EXPECT_THROW(MeshDistance{bad}, lumis::Error);
     EXPECT_THROW(lumis::compareMeshes(bad, plane(1)), lumis::Error);
+
+    // The error says which of the two meshes is unusable.
+    lumis::MeshCompareOptions named;
+    named.samples = 10;
+    named.reconstruction_name = "the mesh 'scan.ply'";
+    named.truth_name = "the ground truth 'bunny.ply'";
+    const auto message = [&](const Mesh& recon, const Mesh& truth) {
+        try {
+            lumis::compareMeshes(recon, truth, named);
+        } catch (const lumis::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_EQ(message(flat, plane(1)).rfind("the mesh 'scan.ply': ", 0), 0u) << message(flat, plane(1));
+    EXPECT_EQ(message(plane(1), flat).rfind("the ground truth 'bunny.ply': ", 0), 0u) << message(plane(1), flat);
 }
 
 } // namespace

@@ -368,7 +368,16 @@ PointCloud samplePointsOnMesh(const Mesh& mesh, std::size_t count, std::uint64_t
 
 MeshComparison compareMeshes(const Mesh& reconstruction, const Mesh& truth, const MeshCompareOptions& options)
 {
-    const MeshDistance to_truth(truth), to_recon(reconstruction);
+    // Which mesh is unusable (no triangle with area, bad indices) is part of the error.
+    const auto distanceTo = [](const Mesh& mesh, const std::string& name) {
+        try {
+            return MeshDistance(mesh);
+        } catch (const Error& e) {
+            throw Error(name + ": " + e.what());
+        }
+    };
+    const MeshDistance to_truth = distanceTo(truth, options.truth_name);
+    const MeshDistance to_recon = distanceTo(reconstruction, options.reconstruction_name);
     const auto points = [&](const Mesh& mesh, std::uint64_t seed) {
         return options.samples == 0 ? mesh.vertices : samplePointsOnMesh(mesh, options.samples, seed).points;
     };

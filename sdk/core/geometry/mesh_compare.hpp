@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace lumis {
@@ -73,6 +74,9 @@ struct MeshCompareOptions {
     std::uint64_t seed = 1;
     // Called now and then with the fraction done (0 to 1), on the calling thread; empty: none.
     std::function<void(double)> progress;
+    // How errors name the two meshes (e.g. their files): "the reconstruction 'a.ply': …".
+    std::string reconstruction_name = "the reconstruction";
+    std::string truth_name = "the ground truth";
 };
 
 struct MeshComparison {
