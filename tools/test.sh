@@ -24,6 +24,8 @@ sanitize() {
   export LD_PRELOAD=$PWD/build-asan/libdlclose_noop.so
   export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # Third-party leaks only, each explained in the file.
+  export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp:print_suppressions=0
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
   echo "lumis: all tests passed under AddressSanitizer + UBSan"
 }

@@ -6,6 +6,7 @@
 #include "core/image/image_io.hpp"
 #include "core/sphere/equirect.hpp"
 #include "core/sphere/equirect_grid.hpp"
+#include "support/random_vec3.hpp"
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,7 @@ dvec3 randomDirection(std::mt19937_64& rng)
 {
     std::normal_distribution<double> n(0.0, 1.0);
     for (;;) {
-        const dvec3 d(n(rng), n(rng), n(rng));
+        const dvec3 d = lumis::test::drawVec3([&] { return n(rng); });
         if (glm::length(d) > 1e-6)
             return glm::normalize(d);
     }

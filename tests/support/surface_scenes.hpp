@@ -4,6 +4,7 @@
 // normals and a signed distance per scene.
 #include "core/geometry/mesh.hpp"
 #include "core/geometry/point_cloud.hpp"
+#include "support/random_vec3.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -40,7 +41,7 @@ inline void addOutliers(SurfaceScene& s, const SampleSpec& spec, glm::dvec3 lo, 
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const auto n = static_cast<std::size_t>(spec.outlier_fraction * static_cast<double>(spec.points));
     for (std::size_t i = 0; i < n; ++i) {
-        s.cloud.points.push_back(lo + glm::dvec3(u(rng), u(rng), u(rng)) * (hi - lo));
+        s.cloud.points.push_back(lo + drawVec3([&] { return u(rng); }) * (hi - lo));
         s.true_normals.emplace_back(0.0);
     }
 }
@@ -53,7 +54,7 @@ inline SurfaceScene sphereScene(double radius, const SampleSpec& spec = {}, glm:
     std::mt19937 rng(spec.seed);
     std::normal_distribution<double> g(0.0, 1.0);
     while (s.cloud.points.size() < spec.points) {
-        const glm::dvec3 n = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+        const glm::dvec3 n = glm::normalize(drawVec3([&] { return g(rng); }));
         const glm::dvec3 p = centre + n * (radius + spec.noise * g(rng));
         if (spec.keep && !spec.keep(p))
             continue;
@@ -80,7 +81,7 @@ inline SurfaceScene boxScene(glm::dvec3 half, const SampleSpec& spec = {}, bool 
         const int f = face(rng), axis = f / 2;
         glm::dvec3 n(0.0);
         n[axis] = f % 2 == 0 ? 1.0 : -1.0;
-        glm::dvec3 p(u(rng) * half.x, u(rng) * half.y, u(rng) * half.z);
+        glm::dvec3 p = drawVec3([&] { return u(rng); }) * half;
         p[axis] = n[axis] * half[axis];
         if (spec.keep && !spec.keep(p))
             continue;
