@@ -1,5 +1,13 @@
 find_package(GTest REQUIRED)
 
+# Limit for the slow end-to-end scripts: the instrumented tree (ASan + UBSan, tools/test.sh
+# --sanitize) runs them several times slower (cli.live took 598 s there on a loaded 2-core VM).
+if(LUMIS_BUILD_FUZZERS)
+  set(LUMIS_SLOW_TEST_TIMEOUT 2400)
+else()
+  set(LUMIS_SLOW_TEST_TIMEOUT 600)
+endif()
+
 file(GLOB LUMIS_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(lumis_core_tests ${LUMIS_CORE_TESTS})
 find_package(nlohmann_json REQUIRED)
@@ -25,7 +33,7 @@ endif()
 add_test(NAME cli.live COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:live_fixture>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_live -DSCENE=${LUMIS_LIVE_SCENE}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_live_cli.cmake)
-set_tests_properties(cli.live PROPERTIES TIMEOUT 600)
+set_tests_properties(cli.live PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT})
 
 # `lumis lights` with polarized captures, a mosaic image and a filter chain.
 add_executable(polarized_fixture tools/polarized_fixture.cpp)
@@ -38,12 +46,12 @@ add_executable(geometry_fixture tools/geometry_fixture.cpp)
 target_link_libraries(geometry_fixture PRIVATE lumis::core lumis_warnings)
 add_test(NAME cli.geometry COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:geometry_fixture>
          -DDATA=${LUMIS_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_geometry -DSCENE=${LUMIS_BUILD_SCENE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_geometry_cli.cmake)
-set_tests_properties(cli.geometry PROPERTIES TIMEOUT 600)
+set_tests_properties(cli.geometry PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT})
 # What every command writes: atomic, checked, never over an input (tests/cli/check_outputs_cli.cmake).
 add_test(NAME cli.outputs COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DFIXTURE=$<TARGET_FILE:geometry_fixture>
          -DDATA=${LUMIS_DATA_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs -DSCENE=${LUMIS_LIVE_SCENE}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_outputs_cli.cmake)
-set_tests_properties(cli.outputs PROPERTIES TIMEOUT 600)
+set_tests_properties(cli.outputs PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT})
 
 # Documentation snippets are compiled and run.
 add_executable(lights_usage ${PROJECT_SOURCE_DIR}/docs/snippets/lights_usage.cpp)
@@ -75,7 +83,7 @@ endif()
 if(LUMIS_BUILD_SCENE)
   add_test(NAME install.embedding_sample COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedding -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_embedding.cmake)
-  set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT 600)
+  set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT})
 endif()
 
 # Every file the documents name exists (docs/*.md, README.md, data/README.shared.md).
