@@ -204,9 +204,7 @@ int meshCommand(std::span<char* const> args)
     SurfaceReport surface;
     const Mesh mesh = extractSurface(field, {}, &surface);
     const double mc_ms = msSince(t);
-    std::string ext = std::filesystem::path(out).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".glb") {
+    if (lowerExtension(out) == ".glb") {
 #ifdef LUMIS_HAVE_SCENE
         writeMeshGlb(out, mesh);
 #endif

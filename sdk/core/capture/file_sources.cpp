@@ -18,13 +18,6 @@
 namespace lumis {
 namespace {
 
-std::string lowerExtension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 bool isHdrFile(const std::string& path)
 {
     const std::string ext = lowerExtension(path);

@@ -14,20 +14,9 @@
 #include <sstream>
 
 namespace lumis {
-namespace {
-
-std::string extensionOf(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
-} // namespace
-
 void writeMesh(const std::string& path, const Mesh& mesh)
 {
-    const std::string ext = extensionOf(path);
+    const std::string ext = lowerExtension(path);
     if (ext != ".ply" && ext != ".obj")
         throw Error("writeMesh: " + path + ": unsupported extension '" + ext + "' (use .ply or .obj)");
     std::size_t rejected = 0;

@@ -20,13 +20,6 @@
 namespace lumis {
 namespace {
 
-std::string lowerExtensionOf(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 // Lines of a text file with their numbers; '#' comments removed.
 class Lines {
 public:
@@ -292,7 +285,7 @@ Mesh readPlyMesh(const std::string& path, std::string_view bytes)
 
 Mesh readMesh(const std::string& path)
 {
-    const std::string ext = lowerExtensionOf(path);
+    const std::string ext = lowerExtension(path);
     if (ext != ".off" && ext != ".ply" && ext != ".obj")
         throw Error("readMesh: " + path + ": unsupported extension '" + ext + "' (use .off, .ply or .obj)");
     const std::string bytes = readFileBytes(path, kMaxMeshFileBytes, "mesh");

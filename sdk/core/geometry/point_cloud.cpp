@@ -155,16 +155,6 @@ PointCloud readXyz(const std::string& path, std::string_view bytes, PointCloudRe
     return cloud;
 }
 
-std::string lowerExtension(const std::string& path)
-{
-    const std::size_t dot = path.find_last_of('.');
-    const std::size_t slash = path.find_last_of("/\\");
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 template <typename T> void storeLittle(std::string& out, T v)
 {
     char b[sizeof(T)];
@@ -186,7 +176,7 @@ PointCloud readPointCloud(const std::string& path, PointCloudReport* report)
     PointCloud cloud;
     if (first == "ply") {
         cloud = readPly(path, view, rep);
-    } else if (lowerExtension(path) == "xyz" || lowerExtension(path) == "txt") {
+    } else if (lowerExtension(path) == ".xyz" || lowerExtension(path) == ".txt") {
         cloud = readXyz(path, view, rep);
     } else {
         throw Error(path + ": neither a PLY file (no 'ply' magic line) nor an .xyz file");
@@ -207,7 +197,7 @@ void writePointCloud(const std::string& path, const PointCloud& cloud)
     const glm::dvec3 s = cloud.sensor;
     std::ostringstream head;
     head.precision(17);
-    if (ext == "ply") {
+    if (ext == ".ply") {
         // The sensor line only when it is known: read back, it would claim a sensor at the origin.
         head << "ply\nformat binary_little_endian 1.0\ncomment written by lumis\n";
         if (cloud.sensor_known)
@@ -227,7 +217,7 @@ void writePointCloud(const std::string& path, const PointCloud& cloud)
                     storeLittle(out, static_cast<std::uint8_t>(std::lround(c * 255.0f)));
                 }
         }
-    } else if (ext == "xyz") {
+    } else if (ext == ".xyz") {
         head << "# written by lumis: x y z" << (cloud.normals.empty() ? "" : " nx ny nz") << '\n';
         if (cloud.sensor_known)
             head << "# sensor " << s.x << ' ' << s.y << ' ' << s.z << '\n';

@@ -129,6 +129,8 @@ void renameInto(const std::string& tmp, const std::string& path)
     }
 }
 
+} // namespace
+
 std::string lowerExtension(const std::string& path)
 {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -136,8 +138,6 @@ std::string lowerExtension(const std::string& path)
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext;
 }
-
-} // namespace
 
 std::uintmax_t regularFileSize(const std::string& path, std::string_view what)
 {

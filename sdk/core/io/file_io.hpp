@@ -12,6 +12,9 @@
 
 namespace lumis {
 
+// The extension of `path` in lower case, with its dot (".exr"), or "" when it has none.
+std::string lowerExtension(const std::string& path);
+
 // The size of the regular file at `path`. Throws lumis::Error, naming `what` and the path, when
 // it is missing, a folder, a device, a FIFO or a socket.
 std::uintmax_t regularFileSize(const std::string& path, std::string_view what);

@@ -1,4 +1,5 @@
 #include "core/tracking/camera_intrinsics.hpp"
+#include "core/io/file_io.hpp"
 
 #include "core/error.hpp"
 #include "core/tracking/calibration_file.hpp"
@@ -115,13 +116,6 @@ int readSize(const cv::FileStorage& fs, const char* key, const std::string& what
     if (!(v >= 1) || v != std::floor(v) || v > 1e6)
         fail(what, name + " = " + formatNumber(v) + " is not a positive whole number of pixels");
     return static_cast<int>(v);
-}
-
-std::string lowerExtension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
 }
 
 } // namespace
