@@ -3,68 +3,26 @@
 #include "core/error.hpp"
 #include "core/io/file_io.hpp"
 
+#include "support/error_text.hpp"
+#include "support/file_size_limit.hpp"
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <iterator>
 #include <string>
 
 namespace lumis {
 namespace {
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream f(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
+using test::errorOf;
 
 void put(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
-
-std::string errorOf(const std::function<void()>& f)
-{
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-// Runs `f` in a child process whose files may not grow past `limit` bytes (what a full disk
-// looks like to a writer: EFBIG instead of ENOSPC). Returns the child's exit code: 0 when `f`
-// threw lumis::Error, 1 when it returned, 2 on any other exception.
-int runWithFileSizeLimit(rlim_t limit, const std::function<void()>& f)
-{
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        std::signal(SIGXFSZ, SIG_IGN);
-        const rlimit rl{limit, limit};
-        ::setrlimit(RLIMIT_FSIZE, &rl);
-        int code = 1;
-        try {
-            f();
-        } catch (const Error&) {
-            code = 0;
-        } catch (...) {
-            code = 2;
-        }
-        ::_exit(code);
-    }
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 100 + WTERMSIG(status);
-}
 
 std::size_t filesIn(const std::filesystem::path& dir)
 {
@@ -113,10 +71,10 @@ TEST(FileIo, AtomicWriteReplacesAndLeavesNoTemporary)
     const std::string path = dir.file("out.json");
     put(path, "old");
     writeFileAtomically(path, "new contents");
-    EXPECT_EQ(slurp(path), "new contents");
+    EXPECT_EQ(test::fileBytes(path), "new contents");
     EXPECT_EQ(filesIn(dir.path()), 1u);
     writeFileAtomically(dir.file("empty"), "");
-    EXPECT_EQ(slurp(dir.file("empty")), "");
+    EXPECT_EQ(test::fileBytes(dir.file("empty")), "");
 }
 
 TEST(FileIo, AFailedWriteKeepsTheOldFileWholeAndNamesThePath)
@@ -125,9 +83,12 @@ TEST(FileIo, AFailedWriteKeepsTheOldFileWholeAndNamesThePath)
     const std::string path = dir.file("frame.png");
     const std::string old_bytes(3000, 'o');
     put(path, old_bytes);
-    // 1 MB into a 4 KB file-size limit: write() fails part-way with EFBIG.
-    EXPECT_EQ(runWithFileSizeLimit(4096, [&] { writeFileAtomically(path, std::string(1 << 20, 'n')); }), 0);
-    EXPECT_EQ(slurp(path), old_bytes);
+    {
+        // 1 MB into a 4 KB file-size limit: write() fails part-way with EFBIG.
+        const test::FileSizeLimit limit(4096);
+        EXPECT_THROW(writeFileAtomically(path, std::string(1 << 20, 'n')), Error);
+    }
+    EXPECT_EQ(test::fileBytes(path), old_bytes);
     EXPECT_EQ(filesIn(dir.path()), 1u) << "the temporary must be removed";
     const std::string e = errorOf([&] { writeFileAtomically(dir.file("no/such/folder/x.png"), "x"); });
     EXPECT_NE(e.find("no/such/folder/x.png"), std::string::npos) << e;
@@ -150,16 +111,16 @@ TEST(FileIo, AFileSetIsReplacedWholeOrNotAtAll)
     for (const std::string& n : names)
         put(dir.file(n), "old " + n);
     // The third face does not fit under the limit: the first two must not be replaced either.
-    const int code = runWithFileSizeLimit(4096, [&] {
+    {
+        const test::FileSizeLimit limit(4096);
         AtomicFileSet set("cube map");
         set.add(dir.file(names[0]), "new 0");
         set.add(dir.file(names[1]), "new 1");
         set.add(dir.file(names[2]), std::string(1 << 20, 'n'));
-        set.commit();
-    });
-    EXPECT_EQ(code, 0);
+        EXPECT_THROW(set.commit(), Error);
+    }
     for (const std::string& n : names)
-        EXPECT_EQ(slurp(dir.file(n)), "old " + n);
+        EXPECT_EQ(test::fileBytes(dir.file(n)), "old " + n);
     EXPECT_EQ(filesIn(dir.path()), names.size());
 
     AtomicFileSet set("cube map");
@@ -167,7 +128,7 @@ TEST(FileIo, AFileSetIsReplacedWholeOrNotAtAll)
         set.add(dir.file(n), "new " + n);
     set.commit();
     for (const std::string& n : names)
-        EXPECT_EQ(slurp(dir.file(n)), "new " + n);
+        EXPECT_EQ(test::fileBytes(dir.file(n)), "new " + n);
 }
 
 TEST(FileIo, AFileSetErrorNamesTheSetAndTheFile)

@@ -7,53 +7,21 @@
 #include "core/image/image_io.hpp"
 
 #include "support/error_text.hpp"
+#include "support/file_size_limit.hpp"
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
-#include <sys/resource.h>
 
-#include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 namespace {
 
 using lumis::test::contains;
 using lumis::test::errorOf;
-
-std::string bytesOf(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// While alive, files may not grow past `bytes` (as `prlimit --fsize`); SIGXFSZ is ignored so the
-// write fails with EFBIG instead of killing the test.
-class FileSizeLimit {
-public:
-    explicit FileSizeLimit(rlim_t bytes)
-    {
-        getrlimit(RLIMIT_FSIZE, &old_);
-        old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
-        rlimit limited = old_;
-        limited.rlim_cur = bytes;
-        setrlimit(RLIMIT_FSIZE, &limited);
-    }
-    ~FileSizeLimit()
-    {
-        setrlimit(RLIMIT_FSIZE, &old_);
-        std::signal(SIGXFSZ, old_handler_);
-    }
-    FileSizeLimit(const FileSizeLimit&) = delete;
-    FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-
-private:
-    rlimit old_{};
-    void (*old_handler_)(int) = nullptr;
-};
+using lumis::test::fileBytes;
 
 lumis::Mesh tetrahedron()
 {
@@ -90,15 +58,15 @@ TEST(OutputWriters, MeshUnderAFileSizeLimitKeepsTheOldFile)
     for (const std::string name : {"m.ply", "m.obj"}) {
         const std::string path = dir.file(name);
         lumis::writeMesh(path, tetrahedron());
-        const std::string old = bytesOf(path);
+        const std::string old = fileBytes(path);
         ASSERT_FALSE(old.empty());
         std::string message;
         {
-            const FileSizeLimit limit(old.size() + 16);
+            const lumis::test::FileSizeLimit limit(old.size() + 16);
             message = errorOf([&] { lumis::writeMesh(path, bigMesh(40)); });
         }
         EXPECT_TRUE(contains(message, path)) << message;
-        EXPECT_EQ(bytesOf(path), old) << name << ": the old mesh must survive a failed write";
+        EXPECT_EQ(fileBytes(path), old) << name << ": the old mesh must survive a failed write";
         EXPECT_EQ(lumis::readMesh(path).vertices.size(), 4u);
     }
     EXPECT_EQ(filesIn(dir.path()), 2u) << "no temporary file may be left behind";
@@ -113,14 +81,14 @@ TEST(OutputWriters, PointCloudUnderAFileSizeLimitKeepsTheOldFile)
     for (int k = 0; k < 5000; ++k)
         big.points.push_back({k, 0, 0});
     lumis::writePointCloud(path, small);
-    const std::string old = bytesOf(path);
+    const std::string old = fileBytes(path);
     std::string message;
     {
-        const FileSizeLimit limit(old.size() + 16);
+        const lumis::test::FileSizeLimit limit(old.size() + 16);
         message = errorOf([&] { lumis::writePointCloud(path, big); });
     }
     EXPECT_TRUE(contains(message, path)) << message;
-    EXPECT_EQ(bytesOf(path), old);
+    EXPECT_EQ(fileBytes(path), old);
     EXPECT_EQ(filesIn(dir.path()), 1u);
 }
 
@@ -129,16 +97,16 @@ TEST(OutputWriters, ImageUnderAFileSizeLimitKeepsTheOldFile)
     const lumis::test::TempDir dir;
     const std::string path = dir.file("frame.png");
     lumis::writeLinearImage(path, cv::Mat(4, 4, CV_32FC3, cv::Scalar::all(0.5)));
-    const std::string old = bytesOf(path);
+    const std::string old = fileBytes(path);
     cv::Mat noise(256, 256, CV_32FC3);
     cv::randu(noise, 0.0f, 1.0f); // incompressible: far larger than the old file
     std::string message;
     {
-        const FileSizeLimit limit(old.size() + 16);
+        const lumis::test::FileSizeLimit limit(old.size() + 16);
         message = errorOf([&] { lumis::writeLinearImage(path, noise); });
     }
     EXPECT_TRUE(contains(message, path)) << message;
-    EXPECT_EQ(bytesOf(path), old);
+    EXPECT_EQ(fileBytes(path), old);
     EXPECT_EQ(filesIn(dir.path()), 1u);
 }
 

@@ -4,14 +4,12 @@
 #include "scene/gltf/gltf_mesh_writer.hpp"
 
 #include "support/error_text.hpp"
+#include "support/file_size_limit.hpp"
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
-#include <csignal>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 
@@ -19,12 +17,7 @@ namespace {
 
 using lumis::test::contains;
 using lumis::test::errorOf;
-
-std::string bytesOf(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using lumis::test::fileBytes;
 
 lumis::Mesh grid(int n)
 {
@@ -46,21 +39,17 @@ TEST(OutputGlb, AFailedWriteKeepsTheOldFile)
     const lumis::test::TempDir dir;
     const std::string path = dir.file("mesh.glb");
     lumis::writeMeshGlb(path, grid(1));
-    const std::string old = bytesOf(path);
+    const std::string old = fileBytes(path);
     ASSERT_EQ(old.substr(0, 4), "glTF");
 
-    rlimit saved{};
-    getrlimit(RLIMIT_FSIZE, &saved);
-    const auto handler = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limited = saved;
-    limited.rlim_cur = old.size() + 16;
-    setrlimit(RLIMIT_FSIZE, &limited);
-    const std::string message = errorOf([&] { lumis::writeMeshGlb(path, grid(50)); });
-    setrlimit(RLIMIT_FSIZE, &saved);
-    std::signal(SIGXFSZ, handler);
+    std::string message;
+    {
+        const lumis::test::FileSizeLimit limit(old.size() + 16);
+        message = errorOf([&] { lumis::writeMeshGlb(path, grid(50)); });
+    }
 
     EXPECT_TRUE(contains(message, path)) << message;
-    EXPECT_EQ(bytesOf(path), old);
+    EXPECT_EQ(fileBytes(path), old);
 }
 
 TEST(OutputGlb, NonFiniteVerticesAreRefused)
