@@ -2,6 +2,7 @@
 // heap array, recursed 200 000 levels, walked 2^30 node paths or read /etc/passwd. Each now gives
 // a lumis::Error naming the file and the limit, at once.
 #include "core/error.hpp"
+#include "core/image/image_header.hpp"
 #include "scene/gltf/gltf_input_checks.hpp"
 #include "scene/gltf/gltf_loader.hpp"
 #include "support/error_text.hpp"
@@ -258,21 +259,23 @@ TEST(GltfHostile, ImageUriOutsideTheAssetFolderIsRefused) {
 }
 
 TEST(GltfHostile, DeclaredImageSizeReadsPngAndJpegHeaders) {
+    // The loader reads a glTF image's size with the SDK's header parser before stb decodes it.
+    const auto dimensions = [](const std::vector<unsigned char>& bytes, std::size_t size) {
+        return lumis::readImageDimensions({reinterpret_cast<const char*>(bytes.data()), size}, "image 0");
+    };
     const std::vector<unsigned char> png = pngHeader(640, 480);
-    const auto png_size = lumis::declaredImageSize(png.data(), png.size());
-    ASSERT_TRUE(png_size.has_value());
-    EXPECT_EQ(png_size->width, 640u);
-    EXPECT_EQ(png_size->height, 480u);
+    const lumis::ImageDimensions png_size = dimensions(png, png.size());
+    EXPECT_EQ(png_size.width, 640u);
+    EXPECT_EQ(png_size.height, 480u);
     // SOI, an APP0 segment of 16 bytes, SOF0: precision 8, height 0x0102, width 0x0304.
     std::vector<unsigned char> jpeg = {0xFF, 0xD8, 0xFF, 0xE0, 0, 16};
     jpeg.resize(jpeg.size() + 14, 0);
     jpeg.insert(jpeg.end(), {0xFF, 0xC0, 0, 17, 8, 0x01, 0x02, 0x03, 0x04, 3});
-    const auto jpeg_size = lumis::declaredImageSize(jpeg.data(), jpeg.size());
-    ASSERT_TRUE(jpeg_size.has_value());
-    EXPECT_EQ(jpeg_size->width, 0x0304u);
-    EXPECT_EQ(jpeg_size->height, 0x0102u);
+    const lumis::ImageDimensions jpeg_size = dimensions(jpeg, jpeg.size());
+    EXPECT_EQ(jpeg_size.width, 0x0304u);
+    EXPECT_EQ(jpeg_size.height, 0x0102u);
     // A JPEG cut inside its segments has no size.
-    EXPECT_FALSE(lumis::declaredImageSize(jpeg.data(), 12).has_value());
+    EXPECT_THROW(dimensions(jpeg, 12), lumis::Error);
 }
 
 } // namespace

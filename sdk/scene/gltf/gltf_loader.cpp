@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/io/file_io.hpp"
+#include "core/image/image_header.hpp"
 #include "scene/gltf/gltf_input_checks.hpp"
 #include "scene/gltf/tangent_space.hpp"
 #include "scene/materials/texture_units.hpp"
@@ -643,18 +644,24 @@ bool loadCheckedImage(tinygltf::Image* image, const int index, std::string* err,
         }
     }
     if (bytes == nullptr || size <= 0) return refuse("is empty");
-    const std::optional<DeclaredImageSize> declared = declaredImageSize(bytes, static_cast<std::size_t>(size));
-    if (!declared) return refuse("is neither PNG nor JPEG (the image types glTF allows)");
-    if (declared->width == 0 || declared->height == 0 || declared->width > kMaxGltfImageSide ||
-        declared->height > kMaxGltfImageSide ||
-        std::uint64_t{declared->width} * declared->height > kMaxGltfImagePixels) {
-        return refuse("declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
+    ImageDimensions declared;
+    try {
+        declared = readImageDimensions({reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(size)}, name);
+    } catch (const Error&) {
+        declared.format = "";
+    }
+    if (std::string_view(declared.format) != "PNG" && std::string_view(declared.format) != "JPEG")
+        return refuse("is neither PNG nor JPEG (the image types glTF allows)");
+    if (declared.width == 0 || declared.height == 0 || declared.width > kMaxGltfImageSide ||
+        declared.height > kMaxGltfImageSide ||
+        declared.width * declared.height > kMaxGltfImagePixels) {
+        return refuse("declares " + std::to_string(declared.width) + "x" + std::to_string(declared.height) +
                       " pixels, more than the limit (" + std::to_string(kMaxGltfImageSide) + " a side, " +
                       std::to_string(kMaxGltfImagePixels) + " in all)");
     }
     // A PNG of 8192² black pixels compresses to a few hundred KB: the images of a small file
     // could otherwise add up to many gigabytes.
-    access.image_pixels += std::uint64_t{declared->width} * declared->height;
+    access.image_pixels += declared.width * declared.height;
     if (access.image_pixels > kMaxGltfTotalImagePixels) {
         return refuse("brings the images' pixels to more than the limit of " + std::to_string(kMaxGltfTotalImagePixels) +
                       " in all");
