@@ -10,6 +10,8 @@ exists. A bare document name (`DESIGN.md`), and in data/README.shared.md any bar
 spans that are not file names (commands, placeholders with <...> or *, options). In fenced
 blocks (commands) every input under data/ or samples/ must exist. And no table may be split by a
 blank line (the rows after it would render as a paragraph).
+A path that climbs out of the repository (an attack example such as ../../etc/passwd) is not
+checked: it names no repository file.
 Usage: check_doc_links.py REPO_ROOT   (exit 1, listing every missing file, when one is missing)
 """
 import re
@@ -79,6 +81,11 @@ def exists(path: Path) -> bool:
     return path.parent.is_dir() and any(path.parent.glob(path.name + ".*"))
 
 
+def inside_repository(path: Path, root: Path) -> bool:
+    resolved = path.resolve(strict=False)
+    return resolved == root or root in resolved.parents
+
+
 def broken_tables(text: str):
     """Table rows after a blank line that continue the table above without a header of their own:
     markdown ends a table at a blank line, so those rows render as a stray paragraph."""
@@ -115,7 +122,14 @@ def main() -> int:
             if kind == "name":
                 found = path in names
             else:
-                found = exists(doc.parent / path) or exists(root / path)
+                # Only places inside the repository count: a path that climbs out of it (the
+                # hostile '../../etc/passwd' in reliability.md) is an example, not a reference,
+                # and whether it exists would depend on where the checkout lies.
+                inside = [c for c in (doc.parent / path, root / path) if inside_repository(c, root)]
+                if not inside:
+                    checked -= 1
+                    continue
+                found = any(exists(c) for c in inside)
             if not found:
                 missing.append(f"{doc.relative_to(root)}: {kind} '{path}' does not exist")
     for line in missing:
