@@ -2,11 +2,11 @@
 // spherical-harmonic projection at several resolutions, and the GGX prefilter chain. One thread
 // unless the name says otherwise; buffers reused as in a video stream. Figures: docs/environment.md.
 #include "bench_scenes.hpp"
-#include "core/environment/cube_map_builder.hpp"
-#include "core/environment/specular_prefilter.hpp"
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/image/working_image.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/environment/specular_prefilter.hpp>
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/image/detail/working_image.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>

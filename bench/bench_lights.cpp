@@ -2,7 +2,7 @@
 // resolutions in between. One thread (OpenCV's pool is switched off), buffers reused as in a
 // video stream. Run: build/bench/bench_lights  (docs/lights.md lists the figures).
 #include "bench_scenes.hpp"
-#include "core/lights/detect_incident_lights.hpp"
+#include <lumis/core/lights/detect_incident_lights.hpp>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>

@@ -4,9 +4,9 @@
 // and one local sample); in a changing room (a lamp moving every frame) and a static one
 // (change detection keeps the results). One thread. Each stage's mean is reported as a counter.
 #include "bench_scenes.hpp"
-#include "core/capture/frame_source.hpp"
-#include "core/image/color.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 #include "support/synthetic_marker.hpp"
 
 #include <benchmark/benchmark.h>

@@ -1,8 +1,8 @@
 // Plane detection speed on the analytic room (floor, two walls, table top; 5 mm noise, 10 %
 // outliers) at 10k and 100k points, and one PlaneMap update of the result. Single thread.
 // Run: build/bench/bench_planes
-#include "core/geometry/plane_detection.hpp"
-#include "core/geometry/plane_tracker.hpp"
+#include <lumis/core/geometry/plane_detection.hpp>
+#include <lumis/core/geometry/plane_tracker.hpp>
 #include "support/plane_scene.hpp"
 
 #include <benchmark/benchmark.h>

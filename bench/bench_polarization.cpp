@@ -2,8 +2,8 @@
 // fixed linear combination per pixel), and demosaicing a 4096×2048 polarization mosaic at half
 // and full (bilinear) resolution. Threads as the name says (cv::setNumThreads); output buffers
 // reused as in a video stream. Content does not change the speed (no data-dependent branches).
-#include "core/polarization/mosaic.hpp"
-#include "core/polarization/stokes.hpp"
+#include <lumis/core/polarization/mosaic.hpp>
+#include <lumis/core/polarization/stokes.hpp>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>

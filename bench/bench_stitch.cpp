@@ -2,7 +2,7 @@
 // 8-bit and float, and the lookup table built once per calibration and output size. Threads as
 // the name says (cv::setNumThreads); buffers reused as in a video stream.
 #include "bench_scenes.hpp"
-#include "core/capture/dual_fisheye.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>

@@ -1,9 +1,9 @@
 // Surface reconstruction speed: normals (k = 16 PCA), the sparse SDF and marching tetrahedra on
 // 100k points (a 0.3 m sphere, a 4 × 3 × 2.5 m room seen from inside) at 4 cm and 2 cm voxels,
 // each stage alone and the whole chain.
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/normals.hpp"
-#include "core/geometry/signed_distance.hpp"
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
 #include "support/surface_scenes.hpp"
 
 #include <benchmark/benchmark.h>

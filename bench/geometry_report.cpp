@@ -3,10 +3,10 @@
 // normals, reconstructed (signed distance + marching cubes) at several grid sizes and measured
 // against the mesh (geometry/mesh_compare.hpp). Distances in millimetres. Optional argument:
 // the number of points.
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/mesh_compare.hpp"
-#include "core/geometry/signed_distance.hpp"
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/mesh_compare.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
 
 #include <glm/geometric.hpp>
 

@@ -3,8 +3,8 @@
 // Timing: wall clock, one thread, median of repeated runs with buffers reused (an honest
 // harness; Google Benchmark figures come from bench_lights).
 #include "bench_scenes.hpp"
-#include "core/image/image_io.hpp"
-#include "core/lights/detect_incident_lights.hpp"
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
 #include "support/light_dataset.hpp"
 
 #include <opencv2/core/utility.hpp>

@@ -4,9 +4,9 @@
 // mirrors them, the white wall, noise σ² = read² + gain × signal per capture, the read noise given
 // as a fraction of the reflection's radiance. Prints the table of
 // docs/polarization.md. Usage: polarization_report [width]
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/polarization/false_light.hpp"
-#include "core/polarization/fresnel.hpp"
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/polarization/false_light.hpp>
+#include <lumis/core/polarization/fresnel.hpp>
 #include "support/polarized_scene.hpp"
 
 #include <cstdio>

@@ -5,10 +5,10 @@
 #include "outputs.hpp"
 #include "progress.hpp"
 
-#include "core/environment/cube_map_builder.hpp"
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/io/file_io.hpp"
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/io/file_io.hpp>
 
 #include <opencv2/core.hpp>
 

@@ -6,17 +6,17 @@
 #include "outputs.hpp"
 #include "progress.hpp"
 
-#include "core/error.hpp"
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/mesh_compare.hpp"
-#include "core/geometry/normals.hpp"
-#include "core/geometry/plane_detection.hpp"
-#include "core/geometry/point_cloud.hpp"
-#include "core/geometry/signed_distance.hpp"
-#include "core/io/file_io.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/mesh_compare.hpp>
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/plane_detection.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
+#include <lumis/core/io/file_io.hpp>
 #ifdef LUMIS_HAVE_SCENE
-#include "scene/gltf/gltf_mesh_writer.hpp"
+#include <lumis/scene/gltf/gltf_mesh_writer.hpp>
 #endif
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,7 @@
 // `null`, which a reader would take for "no value": every number is checked first, and a
 // non-finite one is an Error naming where it is (the core reports saturated values as finite
 // numbers and counts them, so reaching this is a bug worth a loud failure, never a silent null).
-#include "core/error.hpp"
+#include <lumis/core/error.hpp>
 
 #include <nlohmann/json.hpp>
 

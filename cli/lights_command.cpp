@@ -4,11 +4,11 @@
 #include "json_output.hpp"
 #include "sh_json.hpp"
 
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/polarization/false_light.hpp"
-#include "core/polarization/mosaic.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/polarization/false_light.hpp>
+#include <lumis/core/polarization/mosaic.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -6,14 +6,14 @@
 #include "json_output.hpp"
 #include "outputs.hpp"
 #include "sh_json.hpp"
-#include "core/capture/frame_source.hpp"
-#include "core/capture/v4l2_source.hpp"
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/io/file_io.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/capture/v4l2_source.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/io/file_io.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 #ifdef LUMIS_HAVE_SCENE
-#include "scene/live/live_ar_scene.hpp"
+#include <lumis/scene/live/live_ar_scene.hpp>
 #endif
 
 #include <nlohmann/json.hpp>

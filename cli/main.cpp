@@ -2,7 +2,7 @@
 #include "command.hpp"
 #include "outputs.hpp"
 
-#include "core/error.hpp"
+#include <lumis/core/error.hpp>
 
 #include <cerrno>
 #include <csignal>

@@ -3,8 +3,8 @@
 // replace one of the command's inputs or another of its outputs. Such a clash is a command-line
 // mistake and exits 2, like the other usage errors; an output that cannot be written at all (no
 // folder, not writable, a device) is an Error naming the file and exits 1.
-#include "core/error.hpp"
-#include "core/io/file_io.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/io/file_io.hpp>
 
 #include <span>
 #include <string>

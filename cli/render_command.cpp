@@ -6,10 +6,10 @@
 #include "outputs.hpp"
 #include "sh_json.hpp"
 
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/io/file_io.hpp"
-#include "scene/ar/ar_scene.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/io/file_io.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -5,8 +5,8 @@
 #include "json_output.hpp"
 #include "sh_json.hpp"
 
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/image/image_io.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Spherical harmonics as JSON: [[r, g, b] × 9] in the documented order.
-#include "core/environment/spherical_harmonics.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -9,9 +9,15 @@ if(LUMIS_BUILD_SCENE)
 endif()
 install(TARGETS ${LUMIS_INSTALL_TARGETS} EXPORT lumisTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/core DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis FILES_MATCHING PATTERN "*.hpp")
+# The public headers only: include/lumis/core.hpp, include/lumis/core/..., never a detail/ folder
+# (internal headers; tests/api/outside_project proves an outside project cannot reach one).
+install(FILES ${PROJECT_SOURCE_DIR}/sdk/lumis/core.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/lumis/core DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE)
 if(LUMIS_BUILD_SCENE)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/scene DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis FILES_MATCHING PATTERN "*.hpp")
+  install(FILES ${PROJECT_SOURCE_DIR}/sdk/lumis/scene.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/lumis/scene DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lumis
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/materials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lumis/materials)
   install(TARGETS osgdb_gltf LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/lumis/osgPlugins)
   # OSG looks for osgdb_<extension>.so: .glb needs the same plug-in under that name too (as in

@@ -1,5 +1,5 @@
 // Fuzzes lumis::readDualFisheyeCalibration (YAML/JSON/XML through OpenCV's FileStorage).
-#include "core/capture/dual_fisheye.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
 #include "opencv_storage_extension.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)

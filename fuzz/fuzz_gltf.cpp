@@ -1,7 +1,7 @@
 // Fuzzes lumis::loadGltf: binary .glb (by its "glTF" magic) or JSON .gltf. External buffer and
 // image URIs resolve inside the private scratch folder.
 #include "fuzz_input.hpp"
-#include "scene/gltf/gltf_loader.hpp"
+#include <lumis/scene/gltf/gltf_loader.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

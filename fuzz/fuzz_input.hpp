@@ -3,7 +3,7 @@
 // file in a private scratch folder (one per process) with the extension its content calls for,
 // then loaded from there. A loader may answer bad input only with lumis::Error: anything else
 // (a crash, a sanitizer report, another exception, a hang, a memory blow-up) is a finding.
-#include "core/error.hpp"
+#include <lumis/core/error.hpp>
 
 #include <cstddef>
 #include <cstdint>

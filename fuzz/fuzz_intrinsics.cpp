@@ -1,5 +1,5 @@
 // Fuzzes lumis::readCameraIntrinsics (OpenCV calibration YAML/JSON/XML, ROS camera_info).
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 #include "opencv_storage_extension.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)

@@ -1,7 +1,7 @@
 // Fuzzes lumis::loadMaterialDefinition. The scratch folder links the SDK's shaders/, so the
 // shipped definitions (corpus/material) find the shader files they name.
 #include "fuzz_input.hpp"
-#include "scene/materials/material_definition.hpp"
+#include <lumis/scene/materials/material_definition.hpp>
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
 {

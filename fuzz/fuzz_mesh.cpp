@@ -1,5 +1,5 @@
 // Fuzzes lumis::readMesh: PLY (by its "ply" magic), OFF (by "OFF", "COFF", "NOFF"…) or OBJ.
-#include "core/geometry/mesh.hpp"
+#include <lumis/core/geometry/mesh.hpp>
 #include "fuzz_input.hpp"
 
 #include <cstring>

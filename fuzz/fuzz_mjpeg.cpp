@@ -1,7 +1,7 @@
 // Fuzzes the MJPEG decoder (lumis::decodeToRgb8 / decodeToLinear on a PixelFormat::Mjpeg frame).
 // Input: the negotiated width and height (2 bytes each, little endian), then the JPEG bytes as a
 // camera delivers them (the Huffman tables may be missing).
-#include "core/capture/frame_decode.hpp"
+#include <lumis/core/capture/detail/frame_decode.hpp>
 #include "fuzz_input.hpp"
 
 #include <cstdint>

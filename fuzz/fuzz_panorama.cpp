@@ -1,6 +1,6 @@
 // Fuzzes lumis::loadPanorama (which reads through readLinearImage): PNG, JPEG, Radiance HDR and
 // OpenEXR, by the file's magic bytes, as a user's panorama path would be.
-#include "core/image/image_io.hpp"
+#include <lumis/core/image/image_io.hpp>
 #include "fuzz_input.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // Fuzzes lumis::readPointCloud: PLY (by its "ply" magic; ASCII and binary) or XYZ text.
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/geometry/point_cloud.hpp>
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)

@@ -1,7 +1,7 @@
 // Fuzzes lumis::loadArScene. The scratch folder holds links to a real frame, panorama, model
 // and material folder, so inputs that name them (see corpus/scene) get past the file checks.
 #include "fuzz_input.hpp"
-#include "scene/ar/ar_scene.hpp"
+#include <lumis/scene/ar/ar_scene.hpp>
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
 {

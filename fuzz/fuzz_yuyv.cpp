@@ -1,7 +1,7 @@
 // Fuzzes the YUYV decoder (lumis::decodeToRgb8 / decodeToLinear on a PixelFormat::Yuyv frame).
 // Input: the frame's stated width and height (1 byte each), the payload's own width and height
 // (1 byte each; a mismatch must be refused), then the pixel bytes (zero-padded).
-#include "core/capture/frame_decode.hpp"
+#include <lumis/core/capture/detail/frame_decode.hpp>
 #include "fuzz_input.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 # The SDK layers; each is a target and only depends on the layers below it (see DESIGN.md).
-add_subdirectory(core)
-option(LUMIS_BUILD_SCENE "Build the OpenSceneGraph scene layer (sdk/scene)" ON)
+add_subdirectory(lumis/core)
+option(LUMIS_BUILD_SCENE "Build the OpenSceneGraph scene layer (sdk/lumis/scene)" ON)
 if(LUMIS_BUILD_SCENE)
-  add_subdirectory(scene)
+  add_subdirectory(lumis/scene)
 endif()

@@ -89,5 +89,6 @@ endif()
 # Every file the documents name exists (docs/*.md, README.md, data/README.shared.md).
 find_program(LUMIS_PYTHON3 python3)
 if(LUMIS_PYTHON3)
+  add_test(NAME api.public_headers COMMAND ${LUMIS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/api/check_public_headers.py ${PROJECT_SOURCE_DIR})
   add_test(NAME docs.links COMMAND ${LUMIS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_doc_links.py ${PROJECT_SOURCE_DIR})
 endif()

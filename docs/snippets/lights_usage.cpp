@@ -1,8 +1,8 @@
 // The usage example of README.md and docs/lights.md, compiled and run by the tests so that it
 // cannot rot. Usage: lights_usage PANO
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/lights/detect_incident_lights.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
 
 #include <cstdio>
 

@@ -1,8 +1,8 @@
 // The usage example of docs/live.md, compiled and run by the tests so that it cannot rot.
 // Usage: live_usage LOCATION FRAMES  (a /dev/videoN camera, a video, an image sequence or an image)
-#include "core/capture/frame_source.hpp"
-#include "core/error.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 
 #include <cstdio>
 #include <string>

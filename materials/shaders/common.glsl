@@ -40,7 +40,7 @@ varying vec4 v_shadow_coordinates;
 void computeShadowCoordinates(vec4 eye)
 {
     // VDSM (NO_SHADERS) sets the light's projection as eye-linear texgen planes on its base
-    // texture unit, kShadowMapTextureUnit (scene/materials/texture_units.hpp), defined here by
+    // texture unit, kShadowMapTextureUnit (lumis/scene/materials/texture_units.hpp), defined here by
     // material_program as LUMIS_SHADOW_TEXTURE_UNIT.
     v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[LUMIS_SHADOW_TEXTURE_UNIT]),
                                 dot(eye, gl_EyePlaneT[LUMIS_SHADOW_TEXTURE_UNIT]),

@@ -1,12 +1,12 @@
 // The smallest useful embedding of lumis: estimate the lights of a panorama and render one glTF
 // object lit by them, offscreen. Usage: lit_object PANORAMA MODEL.glb OUT.png
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

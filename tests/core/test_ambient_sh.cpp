@@ -1,8 +1,8 @@
 // The light/ambient split of LightEstimate: ambient_sh is the map without its detected lights,
 // so ambient + the lights as direct lights adds up to the map, counting nothing twice.
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

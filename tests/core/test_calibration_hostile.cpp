@@ -1,9 +1,9 @@
 // Hostile calibration files and camera frames (issue 11): deep nesting, overflowing sizes and
 // JPEGs that declare more than they hold get an Error, never a crash or a huge allocation.
-#include "core/capture/dual_fisheye.hpp"
-#include "core/capture/frame_decode.hpp"
-#include "core/tracking/calibration_file.hpp"
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/capture/detail/frame_decode.hpp>
+#include <lumis/core/tracking/detail/calibration_file.hpp>
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 #include "support/error_text.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,7 +1,7 @@
 // Camera intrinsics files: round trips through YAML, JSON and XML, the forms OpenCV's calibration
 // sample and ROS write, every error naming the file and the key; and scaledTo.
-#include "core/error.hpp"
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 #include "support/marker_scene.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,10 +1,10 @@
 // Cube maps: the OpenGL face conventions, the world ↔ cube rotation, and the panorama → cube
 // resampling (accuracy, continuity across face edges, energy of tiny lights, NaN input).
-#include "core/environment/cube_map.hpp"
-#include "core/environment/cube_map_builder.hpp"
-#include "core/environment/cube_map_updater.hpp"
-#include "core/error.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/environment/cube_map.hpp>
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/environment/cube_map_updater.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -2,8 +2,8 @@
 // circumcircles, the hull covered exactly once), random and lattice points (Euler count with
 // collinear hull points), and every input cv::Subdiv2D cannot take: duplicates, collinear and
 // nearly collinear sets, 0–3 points, NaN, points behind the camera or outside the image.
-#include "core/error.hpp"
-#include "core/geometry/delaunay.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/delaunay.hpp>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Differential rendering on the CPU: the closed-form cases of the composite.
-#include "core/composite/differential_composite.hpp"
-#include "core/error.hpp"
+#include <lumis/core/composite/differential_composite.hpp>
+#include <lumis/core/error.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

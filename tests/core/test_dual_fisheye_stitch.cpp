@@ -2,12 +2,12 @@
 // blend band's cross-fade and the forward model's orientation; and a simulated THETA S stitched
 // back into the panorama it saw (PSNR, light directions), with a lens rotated by 1° to show the
 // checks can fail.
-#include "core/capture/dual_fisheye.hpp"
-#include "core/error.hpp"
-#include "core/image/color.hpp"
-#include "core/image/panorama.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/image/panorama.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // The equirectangular mapping (DESIGN.md, docs/conventions.md) against closed-form answers,
 // pixel solid angles, the precomputed grid, and spherical caps against brute force.
-#include "core/sphere/equirect.hpp"
-#include "core/sphere/equirect_grid.hpp"
-#include "core/sphere/spherical_cap.hpp"
+#include <lumis/core/sphere/equirect.hpp>
+#include <lumis/core/sphere/detail/equirect_grid.hpp>
+#include <lumis/core/sphere/detail/spherical_cap.hpp>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

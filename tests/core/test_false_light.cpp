@@ -4,11 +4,11 @@
 // floor scales with the signal, saturated regions are uncertain, rejected energy returns to the
 // ambient, near-normal reflections are a documented limit, the thesis' filter chain keeps a white
 // wall out, and bad input gets clear errors.
-#include "core/error.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/polarization/false_light.hpp"
-#include "core/polarization/fresnel.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/polarization/false_light.hpp>
+#include <lumis/core/polarization/fresnel.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/polarized_scene.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
-// Safe reads and atomic writes (core/io/file_io.hpp): special files refused, a full disk or a
+// Safe reads and atomic writes (lumis/core/io/file_io.hpp): special files refused, a full disk or a
 // file-size limit never leaves a truncated file, a set of files is replaced as a whole.
-#include "core/error.hpp"
-#include "core/io/file_io.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/io/file_io.hpp>
 
 #include "support/error_text.hpp"
 #include "support/file_size_limit.hpp"

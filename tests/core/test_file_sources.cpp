@@ -1,10 +1,10 @@
 // Recorded sources: a video file (MJPEG AVI written here), image sequences (pattern and
 // directory, HDR kept HDR), a repeated still image, the openFrameSource dispatch, and the errors
 // for missing files, bad patterns and size changes mid-sequence.
-#include "core/capture/file_sources.hpp"
-#include "core/capture/frame_source.hpp"
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/capture/file_sources.hpp>
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

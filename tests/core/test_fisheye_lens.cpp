@@ -1,8 +1,8 @@
 // Dual-fisheye lenses: the equidistant lens model against closed-form answers and round trips
 // over whole image circles; calibration files (round trips, and each bad one).
-#include "core/capture/dual_fisheye.hpp"
-#include "core/error.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/synthetic_panorama.hpp"
 #include "support/temp_dir.hpp"
 

@@ -2,9 +2,9 @@
 // black/white levels, clipping, chroma shared by a pixel pair), MJPEG round trips with and
 // without Huffman tables, corrupt and truncated JPEGs, size mismatches, the sRGB ↔ linear
 // tables, and output buffers that are reused.
-#include "core/capture/frame_decode.hpp"
-#include "core/error.hpp"
-#include "core/image/color.hpp"
+#include <lumis/core/capture/detail/frame_decode.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

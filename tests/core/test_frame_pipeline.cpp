@@ -2,9 +2,9 @@
 // consumer needs them, intervals and change detection hold (and a change is never missed),
 // local samples only for objects in view, stitching, the light filter inside the pipeline, and
 // the errors for inconsistent options and demands.
-#include "core/capture/dual_fisheye.hpp"
-#include "core/error.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 #include "support/synthetic_marker.hpp"
 #include "support/synthetic_panorama.hpp"
 

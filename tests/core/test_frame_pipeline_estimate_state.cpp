@@ -2,7 +2,7 @@
 // 360° frame and while the light filter has confirmed nothing yet, with the raw detections as the
 // lights (so the first frames are lit, with the ids they keep), Ok from the frame the filter
 // confirms on; every estimate carries the capture time of its frame.
-#include "core/pipeline/frame_pipeline.hpp"
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

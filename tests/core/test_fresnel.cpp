@@ -2,9 +2,9 @@
 // incidence, energy conservation, the sin/tan form, total internal reflection (n < 1) and its
 // phase; the reflection's Stokes vector seen through an analyser; the geometry that puts a floor's
 // s direction at 90°; and the errors.
-#include "core/error.hpp"
-#include "core/polarization/fresnel.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/polarization/fresnel.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/error_text.hpp"
 
 #include <glm/geometric.hpp>

@@ -2,9 +2,9 @@
 // element and list counts that once looped 2^40 times or reached a cast, OFF/OBJ/PLY files that
 // crashed or hung OpenMesh's readers, special files — and a small deterministic mutation loop whose
 // only claim is "a lumis::Error or a valid result, never a crash".
-#include "core/error.hpp"
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

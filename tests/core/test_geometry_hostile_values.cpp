@@ -1,13 +1,13 @@
 // Hostile values in geometry (issue 11): ±1e308, NaN and 1e20 coordinates that reached integer
 // casts, a voxel size of 1e308 or one too fine for the cloud, and piles of coincident points that
 // made normals quadratic (40k identical points took 15 s, 10^6 never finished).
-#include "core/error.hpp"
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/normals.hpp"
-#include "core/geometry/plane_detection.hpp"
-#include "core/geometry/point_cloud.hpp"
-#include "core/geometry/point_hash_grid.hpp"
-#include "core/geometry/signed_distance.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/plane_detection.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
+#include <lumis/core/geometry/detail/point_hash_grid.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
 #include "support/plane_scene.hpp"
 #include "support/temp_dir.hpp"
 

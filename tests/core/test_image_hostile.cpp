@@ -1,9 +1,9 @@
 // Hostile image files, cube sizes and sequence patterns (issue 11): each is refused with an
 // Error that names the file and the limit, before any large allocation.
-#include "core/capture/file_sources.hpp"
-#include "core/environment/cube_map_builder.hpp"
-#include "core/image/image_header.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/capture/file_sources.hpp>
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/image/image_header.hpp>
+#include <lumis/core/image/image_io.hpp>
 #include "support/error_text.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,7 +1,7 @@
 // Reading images: the sRGB decode of 8- and 16-bit files, colour helpers, RGB channel order in
 // memory, and gray, gray + alpha, RGBA and JPEG files all becoming three linear channels.
-#include "core/image/color.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/image/image_io.hpp>
 #include "support/image_test_files.hpp"
 
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
 // Images as panoramas: clip levels by source, makePanorama's checks, the errors a user can act on
 // (missing, empty, corrupt, wrong shape, unwritable), and the real calibration panorama.
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/image/panorama.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/image/panorama.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/image_test_files.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Writing linear images and reading them back: EXR and HDR keep HDR values, 8- and 16-bit PNG
 // round trips within half a code step, and what an LDR write does to out-of-range values and NaN.
-#include "core/image/image_io.hpp"
+#include <lumis/core/image/image_io.hpp>
 #include "support/image_test_files.hpp"
 
 #include <gtest/gtest.h>

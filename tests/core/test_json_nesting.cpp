@@ -1,5 +1,5 @@
-// The JSON nesting scan every JSON loader runs before its parser (core/io/json_nesting.hpp).
-#include "core/io/json_nesting.hpp"
+// The JSON nesting scan every JSON loader runs before its parser (lumis/core/io/detail/json_nesting.hpp).
+#include <lumis/core/io/detail/json_nesting.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Light detection on the path-traced panoramas of data/panoramas against their ground truth
 // (the figures in docs/lights.md come from bench/lights_report; this guards them).
-#include "core/image/image_io.hpp"
-#include "core/lights/detect_incident_lights.hpp"
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
 #include "support/light_dataset.hpp"
 #include "support/synthetic_panorama.hpp"
 

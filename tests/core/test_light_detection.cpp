@@ -1,8 +1,8 @@
 // Light detection on analytic panoramas whose lights are known exactly (tests/support).
-#include "core/error.hpp"
-#include "core/image/color.hpp"
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -2,8 +2,8 @@
 // the seam and the poles), matching with frame gaps, confirmation, coasting, dropping, flicker,
 // spurious and invalid input, the track limit, reset and the options. (Directions, photometry,
 // jitter and lag: test_light_tracker_smoothing.cpp.)
-#include "core/error.hpp"
-#include "core/pipeline/light_tracker.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/lights/light_tracker.hpp>
 #include "support/light_sequences.hpp"
 #include "support/synthetic_panorama.hpp"
 

@@ -2,8 +2,8 @@
 // across the seam and over the zenith; starts, stops, turns and outliers; the bound), the jitter
 // of static noisy lights and of real detections of rendered noisy panoramas, and the photometry.
 // (Ids, matching, hysteresis and input: test_light_tracker_identity.cpp.)
-#include "core/lights/detect_incident_lights.hpp"
-#include "core/pipeline/light_tracker.hpp"
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/lights/light_tracker.hpp>
 #include "support/light_sequences.hpp"
 #include "support/synthetic_panorama.hpp"
 

@@ -1,9 +1,9 @@
 // Local samples of the AR frame around an object: the projected region against closed-form corner
 // projections, the real AR scene (pose and Blender → lumis axes against the rendered object mask),
 // the near plane, the frame edges, frame types, errors, and the per-object rate limit.
-#include "core/environment/local_sample.hpp"
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/environment/local_sample.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>

@@ -1,9 +1,9 @@
 // Marching tetrahedra over a sparse SDF: analytic spheres (closed, Euler characteristic 2, outward,
 // accurate), ambiguous and random sign configurations (every edge in exactly two triangles, consistent
 // orientation), untrusted corners (holes, not filled) and empty input.
-#include "core/error.hpp"
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/mesh_processing.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh_processing.hpp>
 #include "support/surface_scenes.hpp"
 
 #include <gtest/gtest.h>

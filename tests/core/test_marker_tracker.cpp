@@ -2,9 +2,9 @@
 // poses (support/marker_scene.hpp): a sweep of distances, tilts and yaws against the true pose;
 // corner accuracy against cornerSubPix; the flip ambiguity; a marker leaving the frame; lens
 // distortion; uneven light; the world convention, the lost / recovered states and bad frames.
-#include "core/error.hpp"
-#include "core/tracking/camera_intrinsics.hpp"
-#include "core/tracking/marker_tracker.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/tracking/camera_intrinsics.hpp>
+#include <lumis/core/tracking/marker_tracker.hpp>
 #include "support/marker_scene.hpp"
 
 #include <glm/geometric.hpp>

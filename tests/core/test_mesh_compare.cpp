@@ -3,8 +3,8 @@
 // 82k triangles), an icosphere against points at known radii (error within the tessellation's
 // sagitta), a plane against known heights (exact, also over edges and vertices), Chamfer and
 // Hausdorff of identical and offset meshes, statistics, and area-weighted sampling.
-#include "core/error.hpp"
-#include "core/geometry/mesh_compare.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/mesh_compare.hpp>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // Mesh processing and mesh files: topology report (holes, non-manifold edges, Euler), quadric
 // decimation, Taubin smoothing, vertex normals; PLY/OBJ/OFF round trips and bad files.
-#include "core/error.hpp"
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/mesh_processing.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh_processing.hpp>
 #include "support/surface_scenes.hpp"
 #include "support/temp_dir.hpp"
 

@@ -2,9 +2,9 @@
 // (exact), bilinear demosaicing (exact at the samples, within the bilinear error bound on smooth
 // images, wrapping at the seam), 8-bit sRGB decoding, NaN containment, captures for computeStokes
 // (2:1 kept), and the errors.
-#include "core/error.hpp"
-#include "core/image/color.hpp"
-#include "core/polarization/mosaic.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/polarization/mosaic.hpp>
 #include "support/error_text.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Normals of unorganised points: PCA on k neighbours from the hash grid, against analytic normals of
 // noisy scenes with outliers, both orientations, curvature, and degenerate inputs.
-#include "core/geometry/normals.hpp"
-#include "core/geometry/point_hash_grid.hpp"
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/detail/point_hash_grid.hpp>
 #include "support/surface_scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // The writers replace their files atomically and report every failure: under a file-size limit
 // (RLIMIT_FSIZE, with SIGXFSZ ignored as `lumis` does) each one throws an Error naming the file
 // and leaves the old file byte for byte; a device is refused, never written to.
-#include "core/error.hpp"
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/point_cloud.hpp"
-#include "core/image/image_io.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
+#include <lumis/core/image/image_io.hpp>
 
 #include "support/error_text.hpp"
 #include "support/file_size_limit.hpp"

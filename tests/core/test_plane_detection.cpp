@@ -1,8 +1,8 @@
 // Plane detection on analytic scenes (room: floor, two walls, table; 5 mm noise, 10 % outliers):
 // accuracy against the true planes, classification, polygon and extent, connectivity, and
 // degenerate inputs that must give 0 or 1 plane without crashing.
-#include "core/error.hpp"
-#include "core/geometry/plane_detection.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/plane_detection.hpp>
 #include "support/plane_scene.hpp"
 
 #include <glm/geometric.hpp>

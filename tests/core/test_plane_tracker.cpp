@@ -1,7 +1,7 @@
 // Plane map across frames: the same floor seen in overlapping frames becomes one plane with the
 // union extent and a stable id; pieces bridged later join; different planes (other height,
 // other facing, apart at one height) stay apart; merged statistics equal a fit of all points.
-#include "core/geometry/plane_tracker.hpp"
+#include <lumis/core/geometry/plane_tracker.hpp>
 #include "support/plane_scene.hpp"
 
 #include <glm/geometric.hpp>

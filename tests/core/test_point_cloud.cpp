@@ -1,8 +1,8 @@
 // Point cloud files (PLY ASCII / binary both endians with mixed scalar types and extra elements,
 // XYZ), their round trips, every bad-file error, and depth back-projection against closed form.
-#include "core/error.hpp"
-#include "core/geometry/plane_detection.hpp"
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/plane_detection.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
 #include "support/temp_dir.hpp"
 
 #include <glm/geometric.hpp>

@@ -1,8 +1,8 @@
 // Linear polarizers: Malus's law in both formalisms, Jones and Mueller agreeing on any light
 // (elliptical included), chains of films against their closed forms, the transmission range,
 // the angle convention's exact points and the filter-chain parser's messages.
-#include "core/error.hpp"
-#include "core/polarization/polarizer.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/polarization/polarizer.hpp>
 #include "support/error_text.hpp"
 
 #include <gtest/gtest.h>

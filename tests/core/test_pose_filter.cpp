@@ -1,7 +1,7 @@
 // The pose filter: jitter on a static pose, bounded lag on a moving one, restarts on jumps and on
 // time going backwards, determinism and independence of the frame rate, bad input.
-#include "core/error.hpp"
-#include "core/tracking/pose_filter.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/tracking/pose_filter.hpp>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

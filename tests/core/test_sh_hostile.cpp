@@ -1,9 +1,9 @@
 // Extreme but finite radiance (issue 11): the projection and the light/ambient split are exact or
 // explicitly saturated for every finite input, never NaN/Inf, and what was clamped is counted.
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/image/panorama.hpp"
-#include "core/image/working_image.hpp"
-#include "core/lights/detect_incident_lights.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/image/panorama.hpp>
+#include <lumis/core/image/detail/working_image.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // The sparse SDF of oriented points and the whole points → normals → SDF → mesh chain on noisy
 // scenes with outliers: accuracy against the analytic surface at 4 cm and 2 cm voxels, a watertight
 // sphere, holes where there are no points, a thin plate, and bad input.
-#include "core/error.hpp"
-#include "core/geometry/marching_cubes.hpp"
-#include "core/geometry/mesh_processing.hpp"
-#include "core/geometry/normals.hpp"
-#include "core/geometry/signed_distance.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh_processing.hpp>
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
 #include "support/surface_scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -3,10 +3,10 @@
 // closed-form GGX kernel (also at a face centre and a cube corner), the result agrees with a
 // brute-force convolution and converges with more samples, level 0 is the input, face views
 // into larger images work, buffers are reused, bad input throws.
-#include "core/environment/specular_prefilter.hpp"
+#include <lumis/core/environment/specular_prefilter.hpp>
 
-#include "core/environment/cube_map_builder.hpp"
-#include "core/error.hpp"
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/error.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <glm/geometric.hpp>

@@ -1,11 +1,11 @@
 // Order-2 spherical harmonics (docs/conventions.md, "Spherical harmonics"): projection against
 // closed forms (constant, band-limited, a small disc), irradiance against brute-force cosine
 // integration of the path-traced panoramas, and a Cycles render of a diffuse sphere.
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "core/sphere/equirect.hpp"
-#include "core/sphere/equirect_grid.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/sphere/equirect.hpp>
+#include <lumis/core/sphere/detail/equirect_grid.hpp>
 #include "support/random_vec3.hpp"
 #include "support/synthetic_panorama.hpp"
 

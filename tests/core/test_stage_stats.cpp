@@ -1,9 +1,9 @@
 // Pipeline bookkeeping: stage timers (mean, nearest-rank p95 over a window, skips), the sparse
 // frame-change measure (identical, scaled, local change, black, NaN, size change), and demand
 // merging.
-#include "core/pipeline/frame_change.hpp"
-#include "core/pipeline/pipeline_demand.hpp"
-#include "core/pipeline/stage_stats.hpp"
+#include <lumis/core/pipeline/frame_change.hpp>
+#include <lumis/core/pipeline/pipeline_demand.hpp>
+#include <lumis/core/pipeline/stage_stats.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

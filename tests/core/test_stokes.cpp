@@ -1,9 +1,9 @@
 // computeStokes: the 0/45/90/135 closed form, round trips from known S0/DoLP/AoLP (DoLP 0 and 1,
 // AoLP at the 0/180 wrap) at 4, 3 and 6 angles, the residual variance and the noise gains against
 // the added noise, NaN/Inf and saturation, buffer reuse, threads, and every error.
-#include "core/error.hpp"
-#include "core/image/color.hpp"
-#include "core/polarization/stokes.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/polarization/stokes.hpp>
 #include "support/error_text.hpp"
 
 #include <gtest/gtest.h>

@@ -2,9 +2,9 @@
 // negotiation, YUYV and MJPEG streaming, busy, not-a-camera and no-streaming devices, unplug and
 // re-plug with backoff, clean shutdown) and against real files that are not cameras, which every
 // machine has.
-#include "core/capture/frame_decode.hpp"
-#include "core/capture/v4l2_source.hpp"
-#include "core/error.hpp"
+#include <lumis/core/capture/detail/frame_decode.hpp>
+#include <lumis/core/capture/v4l2_source.hpp>
+#include <lumis/core/error.hpp>
 #include "support/fake_v4l2_device.hpp"
 
 #include <gtest/gtest.h>

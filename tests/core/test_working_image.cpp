@@ -1,8 +1,8 @@
 // The block-averaged working copy every estimator starts from: it must keep the map's flux
 // (solid-angle-weighted means, exact near the poles), keep the brightest pixel of each block,
 // and drop and count NaN/Inf pixels.
-#include "core/image/working_image.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/image/detail/working_image.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -1,10 +1,10 @@
 // The AR composite rendered for real: the catcher floor (real model) and a glTF sphere (virtual)
 // through the material library, composited over a camera frame by differential rendering.
-#include "scene/composite/ar_compositor.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/horizontal_plane.hpp"
-#include "scene/nodes/light_rig.hpp"
+#include <lumis/scene/composite/ar_compositor.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/horizontal_plane.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -1,9 +1,9 @@
 // The AR sample end to end: samples/ar_room/scene.json rendered by lumis against the frame an
 // independent path tracer rendered of the same room with the same object (data/ar/). The
 // scene-file errors are in test_ar_scene_errors.cpp.
-#include "core/error.hpp"
-#include "core/image/image_io.hpp"
-#include "scene/ar/ar_scene.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -2,9 +2,9 @@
 // path (never "unexpected error"), unknown keys are refused with the nearest known one, assets
 // stay inside the scene's folder, special files and hostile sizes and depths are refused before
 // any work, and a frame that does not fit the camera is refused rather than drawn squeezed.
-#include "core/error.hpp"
-#include "scene/ar/ar_scene.hpp"
-#include "scene/ar/json_checks.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/ar/detail/json_checks.hpp>
 #include "support/error_text.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,11 +1,11 @@
 // The environment probe on the GPU path: a cube map uploaded as an osg::TextureCubeMap and looked
 // up by the material shaders with the documented world → cube rotation.
-#include "core/environment/cube_map.hpp"
-#include "core/error.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/environment_probe.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/environment/cube_map.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/environment_probe.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <gtest/gtest.h>
 #include <osg/Group>

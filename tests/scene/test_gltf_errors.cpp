@@ -1,7 +1,7 @@
 // Broken glTF input: missing, truncated, random and renumbered files, accessors and views past
 // their ends, bad indices, node cycles and missing buffers all give lumis::Error naming the file.
-#include "core/error.hpp"
-#include "scene/gltf/gltf_loader.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
 #include "support/gltf_test_assets.hpp"
 #include "support/temp_dir.hpp"
 

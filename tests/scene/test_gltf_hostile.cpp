@@ -1,10 +1,10 @@
 // Hostile glTF (issue 11): files of a few hundred bytes that asked for gigabytes, wrote past a
 // heap array, recursed 200 000 levels, walked 2^30 node paths or read /etc/passwd. Each now gives
 // a lumis::Error naming the file and the limit, at once.
-#include "core/error.hpp"
-#include "core/image/image_header.hpp"
-#include "scene/gltf/gltf_input_checks.hpp"
-#include "scene/gltf/gltf_loader.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/image_header.hpp>
+#include <lumis/scene/gltf/detail/gltf_input_checks.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
 #include "support/error_text.hpp"
 #include "support/gltf_test_assets.hpp"
 #include "support/temp_dir.hpp"

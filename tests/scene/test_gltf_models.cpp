@@ -1,6 +1,6 @@
 // lumis::loadGltf on the shipped models (placement, normals and tangents per vertex, tangents
 // against Blender's, materials) and the osgdb_gltf plug-in that lets `osgviewer model.glb` read them.
-#include "scene/gltf/gltf_loader.hpp"
+#include <lumis/scene/gltf/gltf_loader.hpp>
 #include "support/gltf_test_assets.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,11 +1,11 @@
 // The live light rig: stable slots as lights move, vanished lights switched off, and a lit glTF
 // sphere rendered through the material library that follows the rig on the next frame.
-#include "core/lights/light_estimate.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_definition.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_definition.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -2,12 +2,12 @@
 // a glossy one does, a local-IBL object asks for its own sample), the frame pipeline's outputs
 // drive its nodes, and the live composite matches the one-shot renderer and follows a moving
 // light.
-#include "core/capture/frame_source.hpp"
-#include "core/image/image_io.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
-#include "core/sphere/equirect.hpp"
-#include "scene/ar/ar_scene.hpp"
-#include "scene/live/live_ar_scene.hpp"
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
+#include <lumis/core/sphere/equirect.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/live_ar_scene.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -1,11 +1,11 @@
 // The live composite is lit from the first frame: while the light filter has confirmed nothing
 // yet (NotReady) the scene gets the raw detections, so frame 0 looks like frame 3, not like a
 // scene without its lamp (which it did before: the filter confirms on the third frame).
-#include "core/capture/frame_source.hpp"
-#include "core/image/image_io.hpp"
-#include "core/pipeline/frame_pipeline.hpp"
-#include "scene/ar/ar_scene.hpp"
-#include "scene/live/live_ar_scene.hpp"
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/live_ar_scene.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -1,17 +1,17 @@
 // Golden images: a glTF sphere in each material, lit by one light, the SH ambient and the cube
 // map of forest.exr, rendered headless and compared with data/golden/<material>.png (mean and max
 // difference). Regenerate (then look at them!) with LUMIS_UPDATE_GOLDENS=1.
-#include "core/environment/cube_map_builder.hpp"
-#include "core/environment/specular_prefilter.hpp"
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/image/image_io.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/environment_probe.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/nodes/shadow_catcher.hpp"
-#include "scene/nodes/shadowed_scene.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/environment/specular_prefilter.hpp>
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/environment_probe.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/nodes/shadow_catcher.hpp>
+#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

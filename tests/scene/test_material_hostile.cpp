@@ -1,10 +1,10 @@
 // Hostile material definitions and shaders (issue 11): a 50 KB #include line overflowed
 // std::regex's stack, defines were pasted into GLSL verbatim, JSON type and range errors came out
 // as "unexpected error" without the file, and a shader that did not compile still rendered.
-#include "core/error.hpp"
-#include "scene/materials/material_definition.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/materials/material_definition.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/error_text.hpp"
 #include "support/temp_dir.hpp"
 

@@ -5,13 +5,13 @@
 // with NORMAL_MAP and compared with data/golden/normal_mapped.png (LUMIS_UPDATE_GOLDENS=1
 // rewrites it; look at it). Then, without a golden: the bumps change the shading; without the
 // base colour texture nothing changes; without the normal texture it is the flat tile.
-#include "core/environment/spherical_harmonics.hpp"
-#include "core/lights/light_estimate.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/materials/texture_units.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/gltf_test_assets.hpp"
 
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
 // The material library: definitions and their schema, errors that name the file and the JSON
 // path, shader assembly, and every variant of every material compiling on the headless context.
-#include "core/error.hpp"
-#include "scene/materials/material_definition.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/render/headless_context.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/materials/material_definition.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/render/detail/headless_context.hpp>
 
 #include <gtest/gtest.h>
 

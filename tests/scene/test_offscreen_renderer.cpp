@@ -1,8 +1,8 @@
 // Offscreen rendering through EGL surfaceless + OSG (llvmpipe on CI): the context, the FBO
 // camera, 8-bit and float read-back, the row order, lifetimes, and timings at 1280x720.
-#include "core/error.hpp"
-#include "scene/render/headless_context.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/render/detail/headless_context.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>

@@ -1,7 +1,7 @@
 // writeMeshGlb replaces its file atomically and refuses what glTF cannot hold: under a file-size
 // limit (SIGXFSZ ignored, as `lumis` does) it throws naming the file and the old .glb stays byte
 // for byte; a NaN vertex is refused instead of writing `null` bounds.
-#include "scene/gltf/gltf_mesh_writer.hpp"
+#include <lumis/scene/gltf/gltf_mesh_writer.hpp>
 
 #include "support/error_text.hpp"
 #include "support/file_size_limit.hpp"

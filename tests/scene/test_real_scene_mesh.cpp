@@ -2,16 +2,16 @@
 // behind it and draws nothing itself; coloured from the camera it shows the camera's colours
 // where its vertices project; as a shadow receiver it carries the receive mask; bad triangles
 // and frames are handled; a mesh written as .glb loads back in place.
-#include "core/error.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/gltf/gltf_mesh_writer.hpp"
-#include "scene/materials/material_definition.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/nodes/real_scene_mesh.hpp"
-#include "scene/nodes/shadowed_scene.hpp"
-#include "scene/render/offscreen_renderer.hpp"
-#include "scene/render/pinhole_projection.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/gltf/gltf_mesh_writer.hpp>
+#include <lumis/scene/materials/material_definition.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/nodes/real_scene_mesh.hpp>
+#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
+#include <lumis/scene/render/pinhole_projection.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -2,13 +2,13 @@
 // material library's SHADOWS variant: a sphere resting on a ground plane casts a shadow that lies
 // on the plane on the far side from the light, in the predicted direction; without SHADOWS there
 // is none.
-#include "core/lights/light_estimate.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_definition.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/light_rig.hpp"
-#include "scene/nodes/shadowed_scene.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_definition.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
+#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // The video background and the local probe on the GPU path.
-#include "core/error.hpp"
-#include "scene/gltf/gltf_loader.hpp"
-#include "scene/materials/material_program.hpp"
-#include "scene/nodes/local_probe.hpp"
-#include "scene/nodes/video_background.hpp"
-#include "scene/render/offscreen_renderer.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/nodes/local_probe.hpp>
+#include <lumis/scene/nodes/video_background.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -1,6 +1,6 @@
 #pragma once
 // The message of the lumis::Error a call throws, for tests that check what an error says.
-#include "core/error.hpp"
+#include <lumis/core/error.hpp>
 
 #include <string>
 

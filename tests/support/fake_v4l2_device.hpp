@@ -2,7 +2,7 @@
 // A fake V4L2 camera for the V4l2Source tests: the lumis::V4l2Io calls answered as a V4L2
 // driver would, in simulated time, with scripted failures (busy, not a camera, no
 // streaming, unplugged mid-stream, slow to come back, a damaged buffer).
-#include "core/capture/v4l2_source.hpp"
+#include <lumis/core/capture/v4l2_source.hpp>
 
 #include <linux/videodev2.h>
 #include <opencv2/core/mat.hpp>

@@ -1,6 +1,6 @@
 #include "support/light_dataset.hpp"
 
-#include "core/error.hpp"
+#include <lumis/core/error.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // The path-traced panoramas of data/panoramas with their ground-truth lights (data/README.md),
 // and the scoring of a detection against them: matched, missed and false lights.
-#include "core/lights/light_estimate.hpp"
+#include <lumis/core/lights/light_estimate.hpp>
 
 #include <glm/vec3.hpp>
 

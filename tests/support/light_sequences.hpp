@@ -1,8 +1,8 @@
 #pragma once
 // Detection sequences with known truth for the LightTracker tests (header-only): lights on the
 // sphere, Gaussian jitter, great-circle motion, id look-ups and the statistics the tests report.
-#include "core/lights/light_estimate.hpp"
-#include "core/pipeline/light_tracker.hpp"
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/core/lights/light_tracker.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>

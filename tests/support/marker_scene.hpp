@@ -8,7 +8,7 @@
 // centres kept exact, takes the ink, paper and floor levels as parameters and adds Gaussian
 // noise, which is what corner and pose accuracy are measured against. The short names live in
 // their own namespace; a test takes them with `using namespace lumis::test::marker_scene`.
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/matx.hpp>

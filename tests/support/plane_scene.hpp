@@ -3,7 +3,7 @@
 // uniformly with Gaussian noise along their normal, plus uniform outliers in a box.
 // The room: 4 × 4 m floor (z = 0), walls x = −2 and y = +2 (2.5 m high), a 1.2 × 0.8 m table top
 // at z = 0.75, sensor at (0.5, 0.5, 1.6).
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/geometry/point_cloud.hpp>
 
 #include <glm/geometric.hpp>
 

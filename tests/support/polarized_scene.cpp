@@ -1,7 +1,7 @@
 #include "support/polarized_scene.hpp"
 
-#include "core/polarization/fresnel.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/polarization/fresnel.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 
 #include <opencv2/core.hpp>
 

@@ -3,8 +3,8 @@
 // glossy dielectric floor that mirrors them — each reflection polarized as the Fresnel equations
 // say for its angle of incidence (s, horizontal, stronger) — a bright diffuse white wall, and
 // sensor noise, captured through a linear polarizer at any set of angles.
-#include "core/polarization/polarizer.hpp"
-#include "core/polarization/stokes.hpp"
+#include <lumis/core/polarization/polarizer.hpp>
+#include <lumis/core/polarization/stokes.hpp>
 #include "support/synthetic_panorama.hpp"
 
 #include <cstdint>

@@ -2,8 +2,8 @@
 // Analytic scenes for the surface tests and benchmarks: points sampled on a sphere, a box, a room
 // (seen from inside) and a thin plate, with Gaussian noise and uniform outliers, plus the true
 // normals and a signed distance per scene.
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
 #include "support/random_vec3.hpp"
 
 #include <glm/geometric.hpp>

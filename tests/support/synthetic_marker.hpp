@@ -1,8 +1,8 @@
 #pragma once
 // Synthetic AR camera frames: a printed ArUco marker (DICT_4X4_50) lying on the floor at the
-// world origin (lumis' marker convention, core/tracking/marker_tracker.hpp), seen by a pinhole
+// world origin (lumis' marker convention, lumis/core/tracking/marker_tracker.hpp), seen by a pinhole
 // camera at a known pose, rendered at 3× and reduced so the edges are anti-aliased.
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 
 #include <glm/vec3.hpp>
 #include <opencv2/core/mat.hpp>

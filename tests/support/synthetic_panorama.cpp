@@ -1,8 +1,8 @@
 #include "support/synthetic_panorama.hpp"
 
-#include "core/error.hpp"
-#include "core/image/color.hpp"
-#include "core/sphere/equirect.hpp"
+#include <lumis/core/error.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/sphere/equirect.hpp>
 
 #include <glm/geometric.hpp>
 #include <opencv2/core.hpp>

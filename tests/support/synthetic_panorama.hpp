@@ -2,8 +2,8 @@
 // Analytic equirectangular panoramas with known lights, for tests and benchmarks.
 // Every pixel's value is the exact average over the pixel's footprint on the sphere
 // (supersampled), so a disc light's radiance-weighted centroid is its true direction.
-#include "core/image/panorama.hpp"
-#include "core/lights/light_estimate.hpp"
+#include <lumis/core/image/panorama.hpp>
+#include <lumis/core/lights/light_estimate.hpp>
 
 #include <glm/vec3.hpp>
 

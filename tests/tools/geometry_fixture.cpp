@@ -2,9 +2,9 @@
 // floor, a wall and a table top sampled with 5 mm noise and outliers; DIR/bunny_truth.ply — the
 // Stanford bunny (data/geometry) scaled to 0.3 m; DIR/bunny.xyz — 30k points sampled on it with
 // 2 mm noise, without normals. Usage: geometry_fixture DATA_DIR OUT_DIR
-#include "core/geometry/mesh.hpp"
-#include "core/geometry/mesh_compare.hpp"
-#include "core/geometry/point_cloud.hpp"
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/mesh_compare.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
 
 #include <glm/common.hpp>
 

@@ -11,8 +11,8 @@
 //                            the second lamp is gone within OFF_LATENCY frames of switching off,
 //                            no third light ever appears, and (--expect-pose) the marker pose is found.
 //                            --raw (unfiltered output): directions and switch-off only, no ids.
-#include "core/capture/dual_fisheye.hpp"
-#include "core/tracking/camera_intrinsics.hpp"
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/tracking/camera_intrinsics.hpp>
 #include "support/synthetic_marker.hpp"
 #include "support/synthetic_panorama.hpp"
 

@@ -3,8 +3,8 @@
 // polarization-mosaic image (DIR/mosaic.exr, 2× the size), and as an 8-bit panorama shot
 // through 0°, 45°, 90° films with its white wall clipping without them (DIR/chain.png,
 // DIR/bare.png). Usage: polarized_fixture DIR
-#include "core/image/image_io.hpp"
-#include "core/polarization/mosaic.hpp"
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/polarization/mosaic.hpp>
 #include "support/polarized_scene.hpp"
 
 #include <opencv2/imgproc.hpp>

@@ -1,0 +1,51 @@
+#pragma once
+// Everything lumis::core offers in one include: images and the sphere, light estimation,
+// environment (IBL), polarization, geometry, capture, tracking and the frame pipeline.
+// Including single headers (<lumis/core/lights/detect_incident_lights.hpp>) builds faster;
+// tests/cli/check_public_headers.py keeps this list equal to the installed headers.
+#include <lumis/core/capture/dual_fisheye.hpp>
+#include <lumis/core/capture/file_sources.hpp>
+#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/capture/v4l2_source.hpp>
+#include <lumis/core/composite/differential_composite.hpp>
+#include <lumis/core/environment/cube_map.hpp>
+#include <lumis/core/environment/cube_map_builder.hpp>
+#include <lumis/core/environment/cube_map_updater.hpp>
+#include <lumis/core/environment/local_sample.hpp>
+#include <lumis/core/environment/specular_prefilter.hpp>
+#include <lumis/core/environment/spherical_harmonics.hpp>
+#include <lumis/core/error.hpp>
+#include <lumis/core/geometry/coordinate_limits.hpp>
+#include <lumis/core/geometry/delaunay.hpp>
+#include <lumis/core/geometry/marching_cubes.hpp>
+#include <lumis/core/geometry/mesh.hpp>
+#include <lumis/core/geometry/mesh_compare.hpp>
+#include <lumis/core/geometry/mesh_processing.hpp>
+#include <lumis/core/geometry/normals.hpp>
+#include <lumis/core/geometry/plane_detection.hpp>
+#include <lumis/core/geometry/plane_tracker.hpp>
+#include <lumis/core/geometry/point_cloud.hpp>
+#include <lumis/core/geometry/signed_distance.hpp>
+#include <lumis/core/image/color.hpp>
+#include <lumis/core/image/image_header.hpp>
+#include <lumis/core/image/image_io.hpp>
+#include <lumis/core/image/panorama.hpp>
+#include <lumis/core/io/file_io.hpp>
+#include <lumis/core/lights/detect_incident_lights.hpp>
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/core/lights/light_tracker.hpp>
+#include <lumis/core/pipeline/frame_change.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
+#include <lumis/core/pipeline/pipeline_demand.hpp>
+#include <lumis/core/pipeline/stage_stats.hpp>
+#include <lumis/core/polarization/false_light.hpp>
+#include <lumis/core/polarization/fresnel.hpp>
+#include <lumis/core/polarization/mosaic.hpp>
+#include <lumis/core/polarization/polarizer.hpp>
+#include <lumis/core/polarization/stokes.hpp>
+#include <lumis/core/spatial/aabb.hpp>
+#include <lumis/core/spatial/pinhole_camera.hpp>
+#include <lumis/core/sphere/equirect.hpp>
+#include <lumis/core/tracking/camera_intrinsics.hpp>
+#include <lumis/core/tracking/marker_tracker.hpp>
+#include <lumis/core/tracking/pose_filter.hpp>

@@ -1,0 +1,17 @@
+#include <lumis/core/lights/light_estimate.hpp>
+
+namespace lumis {
+
+const char* toString(RejectionReason reason)
+{
+    switch (reason) {
+    case RejectionReason::Reflection: return "reflection";
+    case RejectionReason::Glare: return "glare";
+    case RejectionReason::Uncertain: return "uncertain";
+    case RejectionReason::Weak: return "weak";
+    case RejectionReason::TooMany: return "too_many";
+    }
+    return "?";
+}
+
+} // namespace lumis
