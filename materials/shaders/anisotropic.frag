@@ -16,7 +16,7 @@ void main()
     float nv = max(dot(n, v), 1e-4);
     float shadow = shadowFactor();
     vec3 radiance = u_ambient_strength * u_albedo / PI * shIrradiance(n);
-    for (int k = 0; k < MAX_LIGHTS; ++k) {
+    for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
         vec3 l = u_light_direction[k];

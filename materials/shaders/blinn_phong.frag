@@ -11,7 +11,7 @@ void main()
     vec3 v = viewDirection();
     vec3 radiance = u_albedo / PI * fragmentDiffuseLight(n);
     float shadow = shadowFactor();
-    for (int k = 0; k < MAX_LIGHTS; ++k) {
+    for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
         vec3 l = u_light_direction[k];

@@ -1,15 +1,17 @@
 // Uniforms and functions every lumis material shares: the estimated lights, the SH ambient, the
 // environment cube map, shadows and exposure. World frame: Z up (docs/conventions.md).
-#define MAX_LIGHTS 8
+// The names, types and array sizes of what the SDK sets are in
+// lumis/scene/materials/shader_interface.hpp; its limits arrive as #defines that material_program
+// prepends (LUMIS_MAX_LIGHTS, LUMIS_SH_COEFFICIENTS, LUMIS_SHADOW_TEXTURE_UNIT), never repeated here.
 #define PI 3.14159265358979
 
 uniform mat4 osg_ViewMatrixInverse;
 
 uniform int u_light_count;
-uniform vec3 u_light_direction[MAX_LIGHTS]; // world, from the scene towards the light
-uniform vec3 u_light_irradiance[MAX_LIGHTS]; // colour × irradiance (∫ L dω)
-uniform float u_light_shadowed[MAX_LIGHTS];  // 1 for the light the shadow map is cast from
-uniform vec3 u_sh[9];                        // ambient radiance SH, the documented order
+uniform vec3 u_light_direction[LUMIS_MAX_LIGHTS]; // world, from the scene towards the light
+uniform vec3 u_light_irradiance[LUMIS_MAX_LIGHTS]; // colour × irradiance (∫ L dω)
+uniform float u_light_shadowed[LUMIS_MAX_LIGHTS];  // 1 for the light the shadow map is cast from
+uniform vec3 u_sh[LUMIS_SH_COEFFICIENTS];    // ambient radiance SH, the documented order
 uniform float u_ambient_strength;
 uniform float u_exposure;
 
@@ -40,7 +42,7 @@ varying vec4 v_shadow_coordinates;
 void computeShadowCoordinates(vec4 eye)
 {
     // VDSM (NO_SHADERS) sets the light's projection as eye-linear texgen planes on its base
-    // texture unit, kShadowMapTextureUnit (lumis/scene/materials/texture_units.hpp), defined here by
+    // texture unit, kShadowMapTextureUnit (lumis/scene/materials/shader_interface.hpp), defined here by
     // material_program as LUMIS_SHADOW_TEXTURE_UNIT.
     v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[LUMIS_SHADOW_TEXTURE_UNIT]),
                                 dot(eye, gl_EyePlaneT[LUMIS_SHADOW_TEXTURE_UNIT]),
@@ -74,7 +76,7 @@ void diffuseLight(vec3 n, out vec3 shadowed, out vec3 unshadowed)
 {
     shadowed = vec3(0.0);
     unshadowed = u_ambient_strength * shIrradiance(n);
-    for (int k = 0; k < MAX_LIGHTS; ++k) {
+    for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
         vec3 e = u_light_irradiance[k] * max(dot(n, u_light_direction[k]), 0.0);

@@ -3,7 +3,7 @@
 // rebuilt from the eye planes osgShadow's ViewDependentShadowMap sets (NO_SHADERS mode).
 #include "common.glsl"
 
-attribute vec4 a_tangent; // xyz tangent, w handedness (bound to location 6 by the loader)
+attribute vec4 a_tangent; // xyz tangent, w handedness (at kTangentAttribute, shader_interface.hpp)
 
 varying vec3 v_world_position;
 varying vec3 v_world_normal;

@@ -10,7 +10,7 @@
 #include <lumis/core/image/image_header.hpp>
 #include <lumis/scene/gltf/detail/gltf_input_checks.hpp>
 #include <lumis/scene/gltf/detail/tangent_space.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/BlendFunc>
 #include <osg/Geode>
@@ -377,7 +377,7 @@ osg::ref_ptr<osg::Texture2D> Converter::texture(int index, bool srgb, const std:
 
 // What a material gives shaders (see docs/rendering.md, "glTF models"): uniforms u_base_color
 // (vec4, linear), u_metallic, u_roughness (float); textures base colour (sRGB), normal and
-// metallic-roughness on the units of lumis/scene/materials/texture_units.hpp, with their sampler
+// metallic-roughness on the units of lumis/scene/materials/shader_interface.hpp, with their sampler
 // uniforms; and an osg::Material for the fixed-function path.
 osg::ref_ptr<osg::StateSet> Converter::materialStateSet(int index) {
     auto& cached = materials_[index];
@@ -408,10 +408,10 @@ osg::ref_ptr<osg::StateSet> Converter::materialStateSet(int index) {
         state->setTextureAttributeAndModes(unit, t);
         state->addUniform(new osg::Uniform(sampler, static_cast<int>(unit)));
     };
-    if (auto t = texture(pbr.baseColorTexture.index, true, what)) bind(kBaseColorTextureUnit, "u_base_color_map", t);
-    if (auto t = texture(material.normalTexture.index, false, what)) bind(kNormalMapTextureUnit, "u_normal_map", t);
+    if (auto t = texture(pbr.baseColorTexture.index, true, what)) bind(kBaseColorTextureUnit, kBaseColorSampler, t);
+    if (auto t = texture(material.normalTexture.index, false, what)) bind(kNormalMapTextureUnit, kNormalMapSampler, t);
     if (auto t = texture(pbr.metallicRoughnessTexture.index, false, what)) {
-        bind(kMetallicRoughnessTextureUnit, "u_metallic_roughness_map", t);
+        bind(kMetallicRoughnessTextureUnit, kMetallicRoughnessSampler, t);
     }
     cached = state;
     return cached;

@@ -1,7 +1,10 @@
 #pragma once
 // glTF 2.0 (.gltf with its buffers, .glb) → an OSG subgraph, through tinygltf. The asset's Y-up
 // frame is turned to lumis' Z-up at the root (a +90° rotation about X), so glTF's ground plane
-// y = 0 becomes z = 0.
+// y = 0 becomes z = 0. Tangents go to vertex attribute kTangentAttribute, textures to the units
+// of shader_interface.hpp (included for those names).
+#include <lumis/scene/materials/shader_interface.hpp>
+
 #include <osg/Node>
 #include <osg/ref_ptr>
 
@@ -39,8 +42,5 @@ inline constexpr std::uint64_t kMaxGltfTotalImagePixels = std::uint64_t{1} << 28
 // (missing file, malformed JSON, truncated binary, missing buffer, unsupported primitive, a node
 // with two parents, a URI outside the asset's folder, a limit above exceeded…).
 osg::ref_ptr<osg::Node> loadGltf(const std::string& path, const GltfLoadOptions& options = {});
-
-// Vertex attribute locations the loader uses for what OSG has no fixed slot for.
-inline constexpr unsigned kTangentAttribute = 6; // vec4 tangent (xyz, handedness w)
 
 } // namespace lumis

@@ -2,8 +2,7 @@
 
 #include <lumis/core/error.hpp>
 #include <lumis/core/io/file_io.hpp>
-#include <lumis/scene/gltf/gltf_loader.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/GLExtensions>
 #include <osg/Shader>
@@ -155,7 +154,10 @@ ShaderSource assembleShader(const MaterialDefinition& material, ShaderStage stag
     // textureCubeLod in fragment shaders needs ARB_shader_texture_lod with GLSL 1.20.
     source.text = "#version 120\n#extension GL_ARB_shader_texture_lod : enable\n";
     source.text += stage == ShaderStage::Vertex ? "#define LUMIS_VERTEX 1\n" : "#define LUMIS_FRAGMENT 1\n";
-    source.text += "#define LUMIS_SHADOW_TEXTURE_UNIT " + std::to_string(kShadowMapTextureUnit) + "\n";
+    // The interface's limits and the shadow unit: the shaders size their arrays by these names
+    // and repeat no number (tests/scene/test_shader_interface.cpp).
+    for (const ShaderConstant& constant : kShaderConstants)
+        source.text += std::string("#define ") + constant.glsl_name + " " + std::to_string(constant.value) + "\n";
     // The names were checked as identifiers when the definition was read (isDefineName); checked
     // again here for definitions built in code.
     for (const std::string& d : defines) {
@@ -230,7 +232,8 @@ osg::ref_ptr<osg::Program> buildProgram(const MaterialDefinition& material, cons
         shader->setUserValue(kShaderFilesUserValue, files);
         program->addShader(shader);
     }
-    program->addBindAttribLocation("a_tangent", kTangentAttribute);
+    for (const ShaderAttribute& attribute : kShaderAttributes)
+        program->addBindAttribLocation(attribute.name, attribute.location);
     return program;
 }
 
@@ -253,7 +256,8 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
     const GLuint program = gl->glCreateProgram();
     gl->glAttachShader(program, v);
     gl->glAttachShader(program, f);
-    gl->glBindAttribLocation(program, kTangentAttribute, "a_tangent");
+    for (const ShaderAttribute& attribute : kShaderAttributes)
+        gl->glBindAttribLocation(program, attribute.location, attribute.name);
     gl->glLinkProgram(program);
     GLint ok = GL_FALSE;
     gl->glGetProgramiv(program, GL_LINK_STATUS, &ok);
@@ -287,11 +291,11 @@ void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
     flat_normal->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
     flat_normal->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
     state.setTextureAttributeAndModes(kNormalMapTextureUnit, flat_normal.get());
-    state.getOrCreateUniform("u_normal_map", osg::Uniform::SAMPLER_2D)->set(static_cast<int>(kNormalMapTextureUnit));
+    state.getOrCreateUniform(kNormalMapSampler, osg::Uniform::SAMPLER_2D)->set(static_cast<int>(kNormalMapTextureUnit));
     for (const MaterialParameter& p : material.parameters) {
         const auto it = values.find(p.name);
         const glm::dvec4 v = it != values.end() ? it->second.value : p.default_value.value;
-        const std::string uniform = "u_" + p.name;
+        const std::string uniform = kParameterUniformPrefix + p.name;
         switch (p.type) {
         case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
         case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;

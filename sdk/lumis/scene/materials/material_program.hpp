@@ -32,7 +32,8 @@ struct ShaderSource {
 
 // Reads the stage's shader, expands `#include "file"` (relative to the including file; each file
 // at most once, kMaxShaderIncludeDepth levels), and prepends the version, extension and defines
-// lines (each define `#define NAME 1`). Throws lumis::Error naming the material and file for a
+// lines (each define `#define NAME 1`, then every kShaderConstants entry of shader_interface.hpp,
+// such as `#define LUMIS_MAX_LIGHTS 8`). Throws lumis::Error naming the material and file for a
 // missing include, an include cycle, an unknown define or one that is not a name.
 ShaderSource assembleShader(const MaterialDefinition& material, ShaderStage stage, const std::set<std::string>& defines);
 
@@ -43,7 +44,7 @@ std::string explainCompileLog(const ShaderSource& source, const std::string& log
 // program, and the name buildProgram gives it.
 std::string variantName(const MaterialDefinition& material, const std::set<std::string>& defines);
 
-// The OSG program of a variant (attribute a_tangent bound to the glTF loader's location), named
+// The OSG program of a variant (each kShaderAttributes entry bound to its location), named
 // by variantName. OSG compiles it lazily in the draw; OffscreenRenderer compiles and links every
 // program of its scene before drawing and throws lumis::Error with the explained log.
 osg::ref_ptr<osg::Program> buildProgram(const MaterialDefinition& material, const std::set<std::string>& defines);
@@ -53,8 +54,8 @@ osg::ref_ptr<osg::Program> buildProgram(const MaterialDefinition& material, cons
 // context (HeadlessGlContext or a window).
 void checkProgramCompiles(const MaterialDefinition& material, const std::set<std::string>& defines);
 
-// Sets the uniform u_<name> of every parameter on `state`, and u_normal_map with a flat normal
-// texture on kNormalMapTextureUnit (a glTF normal map below `state` replaces it).
+// Sets the uniform u_<name> of every parameter on `state`, and kNormalMapSampler with a flat
+// normal texture on kNormalMapTextureUnit (a glTF normal map below `state` replaces it).
 void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
                      const std::map<std::string, ParameterValue>& values);
 

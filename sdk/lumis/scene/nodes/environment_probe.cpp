@@ -19,8 +19,8 @@ EnvironmentProbe::EnvironmentProbe(unsigned texture_unit) : unit_(texture_unit)
     texture_->setResizeNonPowerOfTwoHint(false);
     texture_->setUseHardwareMipMapGeneration(false);
     texture_->setDataVariance(osg::Object::DYNAMIC);
-    sampler_ = new osg::Uniform("u_environment", static_cast<int>(unit_));
-    max_lod_ = new osg::Uniform("u_environment_max_lod", 0.0f);
+    sampler_ = new osg::Uniform(kEnvironmentSampler, static_cast<int>(unit_));
+    max_lod_ = new osg::Uniform(kEnvironmentMaxLodUniform, 0.0f);
     max_lod_->setDataVariance(osg::Object::DYNAMIC);
 }
 

@@ -4,7 +4,7 @@
 // update() copies new faces into the same images (no reallocation while the size is unchanged).
 #include <lumis/core/environment/cube_map.hpp>
 #include <lumis/core/environment/specular_prefilter.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/StateSet>
 #include <osg/TextureCubeMap>

@@ -15,7 +15,7 @@ LocalProbe::LocalProbe(unsigned texture_unit) : unit_(texture_unit)
     texture_->setWrap(osg::Texture::WRAP_T, osg::Texture::CLAMP_TO_EDGE);
     texture_->setResizeNonPowerOfTwoHint(false);
     texture_->setDataVariance(osg::Object::DYNAMIC);
-    sampler_ = new osg::Uniform("u_local_sample", static_cast<int>(unit_));
+    sampler_ = new osg::Uniform(kLocalSampleSampler, static_cast<int>(unit_));
 }
 
 void LocalProbe::update(const LocalSample* sample)

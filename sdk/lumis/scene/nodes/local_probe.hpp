@@ -2,7 +2,7 @@
 // An object's local sample (the AR image around it, lumis/core/environment/local_sample.hpp) as a live
 // texture for the materials' IBL_LOCAL mode (u_local_sample). update() copies into the same image.
 #include <lumis/core/environment/local_sample.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/StateSet>
 #include <osg/Texture2D>

@@ -2,7 +2,7 @@
 
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/color.hpp>
-#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/shadowed_scene.hpp>
 
 #include <glm/geometric.hpp>

@@ -41,14 +41,14 @@ osg::ref_ptr<osgShadow::ShadowedScene> makeShadowedScene(LightRig* rig, int map_
     settings->setTextureSize(osg::Vec2s(size, size));
     settings->setCastsShadowTraversalMask(kCastsShadowMask);
     settings->setReceivesShadowTraversalMask(kReceivesShadowMask);
-    settings->setNumShadowMapsPerLight(1); // common.glsl samples shadowTexture0 only
+    settings->setNumShadowMapsPerLight(1); // common.glsl samples kShadowMapSampler only
     settings->setLightNum(rig ? rig->mainSlot() : -1);
 
     osg::ref_ptr<osgShadow::ShadowedScene> scene = new osgShadow::ShadowedScene;
     scene->setName("lumis ShadowedScene");
     scene->setShadowSettings(settings.get());
     scene->setShadowTechnique(new osgShadow::ViewDependentShadowMap);
-    scene->getOrCreateStateSet()->addUniform(new osg::Uniform("shadowTexture0", static_cast<int>(kShadowTextureUnit)));
+    scene->getOrCreateStateSet()->addUniform(new osg::Uniform(kShadowMapSampler, static_cast<int>(kShadowTextureUnit)));
     if (rig) {
         scene->addChild(rig);
         scene->addUpdateCallback(new FollowMainLight(rig));

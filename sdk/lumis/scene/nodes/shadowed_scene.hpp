@@ -3,14 +3,14 @@
 // ViewDependentShadowMap set up for the material library's SHADOWS variant
 // (materials/shaders/common.glsl): no osgShadow shaders (ShadowSettings::NO_SHADERS), the light's
 // projection as eye-linear TexGen planes on texture unit kShadowTextureUnit (surface.vert rebuilds
-// the coordinates from gl_EyePlane*[1]) and the depth map bound there as `shadowTexture0`
-// (a sampler2DShadow). Needs the compatibility GL dialect (gl_EyePlane*).
+// the coordinates from gl_EyePlane*[LUMIS_SHADOW_TEXTURE_UNIT]) and the depth map bound there as
+// kShadowMapSampler (a sampler2DShadow). Needs the compatibility GL dialect (gl_EyePlane*).
 //
 // Which nodes take part is chosen by node masks: a node casts when its mask has
 // kCastsShadowMask, receives when it has kReceivesShadowMask (OSG's default mask ~0 has both).
 // A ground plane that only catches shadows should get kReceivesShadowMask alone: it then never
 // shadows itself (no acne on it).
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
 
 #include <osgShadow/ShadowedScene>

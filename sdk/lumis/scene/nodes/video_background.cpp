@@ -1,7 +1,7 @@
 #include <lumis/scene/nodes/video_background.hpp>
 
 #include <lumis/core/error.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/Depth>
 #include <osg/Geode>
@@ -9,6 +9,7 @@
 #include <osg/Program>
 
 #include <cstring>
+#include <string>
 
 namespace lumis {
 namespace {
@@ -18,11 +19,14 @@ varying vec2 v_uv;
 void main() { v_uv = gl_MultiTexCoord0.xy; gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex; }
 )";
 // The texture holds the frame as stored (sRGB bytes or linear floats); no re-encoding.
-constexpr const char* kFragment = R"(#version 120
-uniform sampler2D u_video;
-varying vec2 v_uv;
-void main() { gl_FragColor = vec4(texture2D(u_video, v_uv).rgb, 1.0); }
-)";
+std::string fragmentShader()
+{
+    const std::string sampler = kVideoSampler;
+    return "#version 120\n"
+           "uniform sampler2D " + sampler + ";\n"
+           "varying vec2 v_uv;\n"
+           "void main() { gl_FragColor = vec4(texture2D(" + sampler + ", v_uv).rgb, 1.0); }\n";
+}
 
 } // namespace
 
@@ -47,9 +51,9 @@ VideoBackground::VideoBackground()
     state->setTextureAttributeAndModes(kVideoBackgroundTextureUnit, texture_.get(), osg::StateAttribute::ON);
     osg::ref_ptr<osg::Program> program = new osg::Program;
     program->addShader(new osg::Shader(osg::Shader::VERTEX, kVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, kFragment));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, fragmentShader()));
     state->setAttributeAndModes(program);
-    state->addUniform(new osg::Uniform("u_video", static_cast<int>(kVideoBackgroundTextureUnit)));
+    state->addUniform(new osg::Uniform(kVideoSampler, static_cast<int>(kVideoBackgroundTextureUnit)));
     state->setAttributeAndModes(new osg::Depth(osg::Depth::ALWAYS, 0.0, 1.0, false)); // no depth writes
     state->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
     addChild(geode);

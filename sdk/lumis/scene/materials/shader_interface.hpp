@@ -1,0 +1,115 @@
+#pragma once
+// The one description of what the SDK and the GLSL of materials/shaders/ share: vertex attribute
+// locations, texture units with their sampler names, the name of every uniform the SDK sets, and
+// the limits the shaders size their arrays by. The limits and the shadow unit reach the shaders
+// as #defines that material_program prepends (kShaderConstants), so no shader repeats a number;
+// tests/scene/test_shader_interface.cpp checks every shader against this file.
+// Plain constants only, no OSG: anything may include it.
+namespace lumis {
+
+// ---- Limits (GLSL: the LUMIS_* name of kShaderConstants below)
+inline constexpr int kMaxLights = 8;            // LUMIS_MAX_LIGHTS: the u_light_* arrays, LightRig's slots
+inline constexpr int kShCoefficientCount = 9;   // LUMIS_SH_COEFFICIENTS: u_sh, order-2 SH (docs/environment.md order)
+
+// ---- Vertex attributes OSG has no fixed slot for (position, normal, colour and uv have theirs)
+inline constexpr unsigned kTangentAttribute = 6;                  // vec4: xyz tangent, w handedness (±1)
+inline constexpr const char* kTangentAttributeName = "a_tangent"; // bound to kTangentAttribute by buildProgram
+
+// ---- Texture units and their samplers (docs/materials.md, "The shader interface"). No two
+// samplers of one program share a unit; whoever binds a texture sets its sampler to the unit.
+inline constexpr unsigned kBaseColorTextureUnit = 0;         // glTF base colour (sRGB)
+inline constexpr unsigned kShadowMapTextureUnit = 1;         // the main light's depth map; its eye planes too
+inline constexpr unsigned kNormalMapTextureUnit = 2;         // glTF tangent-space normal map (linear)
+inline constexpr unsigned kMetallicRoughnessTextureUnit = 3; // glTF metallic (B) roughness (G)
+inline constexpr unsigned kEnvironmentTextureUnit = 4;       // environment cube + prefiltered mips
+inline constexpr unsigned kLocalSampleTextureUnit = 5;       // the object's local sample (IBL_LOCAL)
+inline constexpr unsigned kVideoBackgroundTextureUnit = 0;   // the camera frame (VideoBackground's own program)
+
+inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader
+inline constexpr const char* kShadowMapSampler = "shadowTexture0";                  // makeShadowedScene
+inline constexpr const char* kNormalMapSampler = "u_normal_map";                    // glTF loader; applyParameters (flat)
+inline constexpr const char* kMetallicRoughnessSampler = "u_metallic_roughness_map"; // glTF loader
+inline constexpr const char* kEnvironmentSampler = "u_environment";                 // EnvironmentProbe
+inline constexpr const char* kLocalSampleSampler = "u_local_sample";                // LocalProbe
+inline constexpr const char* kVideoSampler = "u_video";                             // VideoBackground
+
+// ---- Uniforms the SDK sets (besides the samplers), with who sets them
+inline constexpr const char* kLightCountUniform = "u_light_count";           // LightRig: int, lights in use
+inline constexpr const char* kLightDirectionUniform = "u_light_direction";   // LightRig: vec3[kMaxLights], world, towards the light
+inline constexpr const char* kLightIrradianceUniform = "u_light_irradiance"; // LightRig: vec3[kMaxLights], colour × ∫ L dω
+inline constexpr const char* kLightShadowedUniform = "u_light_shadowed";     // LightRig: float[kMaxLights], 1 for the shadow caster
+inline constexpr const char* kShUniform = "u_sh";                            // LightRig: vec3[kShCoefficientCount], ambient radiance
+inline constexpr const char* kShadowSoftnessUniform = "u_shadow_softness";   // LightRig: float, 0 hard … 1 soft
+inline constexpr const char* kEnvironmentMaxLodUniform = "u_environment_max_lod"; // EnvironmentProbe: float, last mip level
+inline constexpr const char* kCameraPositionUniform = "u_camera_position";   // LiveArScene (or the caller): vec3, world
+inline constexpr const char* kLinearOutputUniform = "u_linear_output";       // LiveArScene: bool, linear float output
+inline constexpr const char* kBaseColorUniform = "u_base_color";             // glTF loader: vec4, linear
+inline constexpr const char* kMetallicUniform = "u_metallic";                // glTF loader: float
+inline constexpr const char* kRoughnessUniform = "u_roughness";              // glTF loader: float
+inline constexpr const char* kViewMatrixInverseUniform = "osg_ViewMatrixInverse"; // OSG itself: mat4
+// A material parameter `name` (materials/*.json) is the uniform kParameterUniformPrefix + name.
+inline constexpr const char* kParameterUniformPrefix = "u_";
+
+// ---- The same, as tables (for material_program, the checks and tools)
+
+// A #define every material shader gets: `#define glsl_name value`. A limit is a count shaders
+// size arrays and loops by, which no shader may write as a number.
+struct ShaderConstant {
+    const char* glsl_name;
+    int value;
+    bool limit;
+};
+inline constexpr ShaderConstant kShaderConstants[] = {
+    {"LUMIS_MAX_LIGHTS", kMaxLights, true},
+    {"LUMIS_SH_COEFFICIENTS", kShCoefficientCount, true},
+    {"LUMIS_SHADOW_TEXTURE_UNIT", static_cast<int>(kShadowMapTextureUnit), false},
+};
+
+struct ShaderAttribute {
+    const char* name;
+    unsigned location;
+    const char* glsl_type;
+};
+inline constexpr ShaderAttribute kShaderAttributes[] = {
+    {kTangentAttributeName, kTangentAttribute, "vec4"},
+};
+
+struct ShaderSampler {
+    const char* name;
+    unsigned unit;
+    const char* glsl_type;
+};
+inline constexpr ShaderSampler kShaderSamplers[] = {
+    {kBaseColorSampler, kBaseColorTextureUnit, "sampler2D"},
+    {kShadowMapSampler, kShadowMapTextureUnit, "sampler2DShadow"},
+    {kNormalMapSampler, kNormalMapTextureUnit, "sampler2D"},
+    {kMetallicRoughnessSampler, kMetallicRoughnessTextureUnit, "sampler2D"},
+    {kEnvironmentSampler, kEnvironmentTextureUnit, "samplerCube"},
+    {kLocalSampleSampler, kLocalSampleTextureUnit, "sampler2D"},
+    {kVideoSampler, kVideoBackgroundTextureUnit, "sampler2D"},
+};
+
+// array_size: the glsl_name of the kShaderConstants entry a shader must size the array by, or
+// nullptr for a single value.
+struct ShaderUniform {
+    const char* name;
+    const char* glsl_type;
+    const char* array_size;
+};
+inline constexpr ShaderUniform kShaderUniforms[] = {
+    {kLightCountUniform, "int", nullptr},
+    {kLightDirectionUniform, "vec3", "LUMIS_MAX_LIGHTS"},
+    {kLightIrradianceUniform, "vec3", "LUMIS_MAX_LIGHTS"},
+    {kLightShadowedUniform, "float", "LUMIS_MAX_LIGHTS"},
+    {kShUniform, "vec3", "LUMIS_SH_COEFFICIENTS"},
+    {kShadowSoftnessUniform, "float", nullptr},
+    {kEnvironmentMaxLodUniform, "float", nullptr},
+    {kCameraPositionUniform, "vec3", nullptr},
+    {kLinearOutputUniform, "bool", nullptr},
+    {kBaseColorUniform, "vec4", nullptr},
+    {kMetallicUniform, "float", nullptr},
+    {kRoughnessUniform, "float", nullptr},
+    {kViewMatrixInverseUniform, "mat4", nullptr},
+};
+
+} // namespace lumis
