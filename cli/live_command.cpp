@@ -130,9 +130,9 @@ const char* stateName(TrackingState s)
 nlohmann::json frameJson(const FrameOutputs& out)
 {
     nlohmann::json lights = nlohmann::json::array();
-    for (std::size_t k = 0; k < out.lights.lights.size(); ++k) {
-        const Light& l = out.lights.lights[k];
-        lights.push_back({{"id", out.light_ids[k]},
+    for (std::size_t k = 0; k < out.estimate.lights.size(); ++k) {
+        const Light& l = out.estimate.lights[k];
+        lights.push_back({{"id", l.id},
                           {"direction", {l.direction.x, l.direction.y, l.direction.z}},
                           {"azimuth_deg", l.azimuth_deg},
                           {"elevation_deg", l.elevation_deg},
@@ -147,14 +147,14 @@ nlohmann::json frameJson(const FrameOutputs& out)
             timings[toString(static_cast<Stage>(s))] = out.stage_ms[s];
     nlohmann::json j = {{"frame", out.frame_index},
                         {"timestamp_s", out.timestamp_s},
-                        {"estimate_state", toString(out.lights.state)},
-                        {"estimate_timestamp_s", out.lights.timestamp_s},
+                        {"estimate_state", toString(out.estimate.state)},
+                        {"estimate_timestamp_s", out.estimate.timestamp_s},
                         {"lights_updated", out.lights_updated},
                         {"lights", lights},
                         {"cube_faces_rebuilt", out.cube_faces_rebuilt},
                         {"timings_ms", timings}};
     if (out.sh_updated)
-        j["ambient_sh"] = shToJson(out.sh);
+        j["ambient_sh"] = shToJson(out.estimate.ambient_sh);
     if (out.tracking) {
         const TrackingResult& t = *out.tracking;
         const glm::dvec3 c = t.cameraCentre();

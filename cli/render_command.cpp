@@ -10,6 +10,7 @@
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/core/io/file_io.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -22,10 +22,9 @@ int main(int argc, char** argv)
         lumis::Frame frame;
         for (int i = 0; i < std::stoi(argv[2]) && camera->read(frame) == lumis::ReadStatus::Ok; ++i) {
             const lumis::FrameOutputs& out = pipeline.process(&frame, nullptr, demand);
-            for (std::size_t k = 0; k < out.lights.lights.size(); ++k)
-                std::printf("frame %lld: light %d towards (%.3f, %.3f, %.3f)\n", out.frame_index, out.light_ids[k],
-                            out.lights.lights[k].direction.x, out.lights.lights[k].direction.y,
-                            out.lights.lights[k].direction.z);
+            for (const lumis::Light& light : out.estimate.lights) // each with its stable tracker id
+                std::printf("frame %lld: light %d towards (%.3f, %.3f, %.3f)\n", out.frame_index, light.id,
+                            light.direction.x, light.direction.y, light.direction.z);
         }
         const lumis::StageStats lights = pipeline.stats(lumis::Stage::Lights);
         std::printf("lights: %lld runs, %lld kept (frame unchanged), mean %.2f ms, p95 %.2f ms\n", lights.runs,

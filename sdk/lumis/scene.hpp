@@ -8,6 +8,7 @@
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/gltf/gltf_mesh_writer.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>

@@ -124,7 +124,7 @@ TEST(FramePipeline, IntervalsHoldPerStage)
         const lumis::FrameOutputs& out = pipeline.process(&pano, nullptr, demand);
         EXPECT_EQ(out.lights_updated, i % 2 == 0) << i;
         EXPECT_EQ(out.cube_faces_rebuilt > 0, i % 4 == 0) << i;
-        ASSERT_EQ(out.lights.lights.size(), i < 4 ? out.lights.lights.size() : 1u) << i; // confirmed after 3 runs
+        ASSERT_EQ(out.estimate.lights.size(), i < 4 ? out.estimate.lights.size() : 1u) << i; // confirmed after 3 runs
     }
     EXPECT_EQ(pipeline.stats(Stage::Lights).runs, 6);
     EXPECT_EQ(pipeline.stats(Stage::Lights).skipped_interval, 6);
@@ -176,14 +176,13 @@ TEST(FramePipeline, TheLightFilterKeepsIdsAndDropsASwitchedOffLampWithinItsLaten
             lights.push_back(second);
         const lumis::Frame pano = panoramaFrame(lights, static_cast<std::uint32_t>(i + 1));
         const lumis::FrameOutputs& out = pipeline.process(&pano, nullptr, demand);
-        ASSERT_EQ(out.lights.lights.size(), out.light_ids.size());
-        for (std::size_t k = 0; k < out.lights.lights.size(); ++k)
-            if (angleBetweenDeg(out.lights.lights[k].direction, kLamp.direction) < 1.0) {
+        for (std::size_t k = 0; k < out.estimate.lights.size(); ++k)
+            if (angleBetweenDeg(out.estimate.lights[k].direction, kLamp.direction) < 1.0) {
                 if (lamp_id < 0)
-                    lamp_id = out.light_ids[k];
-                EXPECT_EQ(out.light_ids[k], lamp_id) << "frame " << i;
+                    lamp_id = out.estimate.lights[k].id;
+                EXPECT_EQ(out.estimate.lights[k].id, lamp_id) << "frame " << i;
             }
-        if (i >= off_at && out.lights.lights.size() == 1 && gone_at < 0)
+        if (i >= off_at && out.estimate.lights.size() == 1 && gone_at < 0)
             gone_at = i;
     }
     ASSERT_GE(gone_at, 0);
@@ -239,8 +238,8 @@ TEST(FramePipeline, DualFisheyeFramesAreStitchedBeforeDetection)
     const lumis::FrameOutputs& out = unfiltered.process(&dual, nullptr, demand);
     ASSERT_NE(out.panorama, nullptr);
     EXPECT_EQ(out.panorama->width(), 512);
-    ASSERT_EQ(out.lights.lights.size(), 1u);
-    EXPECT_LT(angleBetweenDeg(out.lights.lights[0].direction, kLamp.direction), 0.3);
+    ASSERT_EQ(out.estimate.lights.size(), 1u);
+    EXPECT_LT(angleBetweenDeg(out.estimate.lights[0].direction, kLamp.direction), 0.3);
     EXPECT_EQ(unfiltered.stats(Stage::Stitch).runs, 1);
 }
 

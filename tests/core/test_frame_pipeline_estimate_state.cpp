@@ -56,9 +56,9 @@ TEST(EstimateState, NotReadyWithTheRawDetectionsUntilTheFilterConfirmsThenOk)
     lumis::FramePipeline raw(raw_options);
 
     // Before any 360° frame there is no estimate.
-    EXPECT_EQ(filtered.process(nullptr, nullptr, lightsOnly()).lights.state, EstimateState::NotReady);
+    EXPECT_EQ(filtered.process(nullptr, nullptr, lightsOnly()).estimate.state, EstimateState::NotReady);
     lumis::FramePipeline fresh(everyFrame());
-    EXPECT_EQ(fresh.process(nullptr, nullptr, lightsOnly()).lights.state, EstimateState::NotReady);
+    EXPECT_EQ(fresh.process(nullptr, nullptr, lightsOnly()).estimate.state, EstimateState::NotReady);
 
     const int confirm = filtered.options().light_filter.confirm_frames;
     ASSERT_EQ(confirm, 3);
@@ -67,29 +67,28 @@ TEST(EstimateState, NotReadyWithTheRawDetectionsUntilTheFilterConfirmsThenOk)
         const double t = 10.0 + 0.033 * i;
         const lumis::Frame pano = panoramaFrame({kLamp, kSecond}, static_cast<std::uint32_t>(i + 1), t);
         const lumis::FrameOutputs& r = raw.process(&pano, nullptr, lightsOnly());
-        const std::vector<lumis::Light> raw_lights = r.lights.lights;
-        EXPECT_EQ(r.lights.state, EstimateState::Ok) << "without the filter every estimate is the frame's own";
+        const std::vector<lumis::Light> raw_lights = r.estimate.lights;
+        EXPECT_EQ(r.estimate.state, EstimateState::Ok) << "without the filter every estimate is the frame's own";
         const lumis::FrameOutputs& out = filtered.process(&pano, nullptr, lightsOnly());
         SCOPED_TRACE("frame " + std::to_string(i));
         EXPECT_TRUE(out.lights_updated);
-        EXPECT_DOUBLE_EQ(out.lights.timestamp_s, t);
-        ASSERT_EQ(out.lights.lights.size(), 2u) << "lit from the first frame on";
-        ASSERT_EQ(out.light_ids.size(), 2u);
-        // The frame the filter confirms on is the first Ok one (the third with three detections).
-        EXPECT_EQ(out.lights.state, i < confirm - 1 ? EstimateState::NotReady : EstimateState::Ok);
-        if (out.lights.state == EstimateState::NotReady) {
+        EXPECT_DOUBLE_EQ(out.estimate.timestamp_s, t);
+        ASSERT_EQ(out.estimate.lights.size(), 2u) << "lit from the first frame on";
+                // The frame the filter confirms on is the first Ok one (the third with three detections).
+        EXPECT_EQ(out.estimate.state, i < confirm - 1 ? EstimateState::NotReady : EstimateState::Ok);
+        if (out.estimate.state == EstimateState::NotReady) {
             ASSERT_EQ(raw_lights.size(), 2u);
             for (std::size_t k = 0; k < 2; ++k) { // exactly the raw detections
-                EXPECT_EQ(out.lights.lights[k].direction, raw_lights[k].direction);
-                EXPECT_EQ(out.lights.lights[k].irradiance, raw_lights[k].irradiance);
+                EXPECT_EQ(out.estimate.lights[k].direction, raw_lights[k].direction);
+                EXPECT_EQ(out.estimate.lights[k].irradiance, raw_lights[k].irradiance);
             }
         }
         // Each light keeps the id it had while NotReady.
         std::vector<int> ids;
         for (std::size_t k = 0; k < 2; ++k) {
-            const bool is_lamp = angleBetweenDeg(out.lights.lights[k].direction, kLamp.direction) < 1.0;
-            ids.push_back(is_lamp ? out.light_ids[k] : -out.light_ids[k]);
-            EXPECT_GT(out.light_ids[k], 0);
+            const bool is_lamp = angleBetweenDeg(out.estimate.lights[k].direction, kLamp.direction) < 1.0;
+            ids.push_back(is_lamp ? out.estimate.lights[k].id : -out.estimate.lights[k].id);
+            EXPECT_GT(out.estimate.lights[k].id, 0);
         }
         std::sort(ids.begin(), ids.end());
         if (first_ids.empty())
@@ -104,8 +103,8 @@ TEST(EstimateState, ARoomWithoutLightsIsOkOnceTheFilterCouldHaveConfirmedOne)
     for (int i = 0; i < 4; ++i) {
         const lumis::Frame pano = panoramaFrame({}, static_cast<std::uint32_t>(i + 1), 0.5 * i);
         const lumis::FrameOutputs& out = pipeline.process(&pano, nullptr, lightsOnly());
-        EXPECT_TRUE(out.lights.lights.empty());
-        EXPECT_EQ(out.lights.state, i < 2 ? EstimateState::NotReady : EstimateState::Ok) << "frame " << i;
+        EXPECT_TRUE(out.estimate.lights.empty());
+        EXPECT_EQ(out.estimate.state, i < 2 ? EstimateState::NotReady : EstimateState::Ok) << "frame " << i;
     }
 }
 
@@ -116,9 +115,9 @@ TEST(EstimateState, ConfirmingAtOnceIsOkFromTheFirstFrame)
     lumis::FramePipeline pipeline(o);
     const lumis::Frame pano = panoramaFrame({kLamp}, 1, 3.25);
     const lumis::FrameOutputs& out = pipeline.process(&pano, nullptr, lightsOnly());
-    EXPECT_EQ(out.lights.state, EstimateState::Ok);
-    EXPECT_EQ(out.lights.lights.size(), 1u);
-    EXPECT_DOUBLE_EQ(out.lights.timestamp_s, 3.25);
+    EXPECT_EQ(out.estimate.state, EstimateState::Ok);
+    EXPECT_EQ(out.estimate.lights.size(), 1u);
+    EXPECT_DOUBLE_EQ(out.estimate.timestamp_s, 3.25);
 }
 
 TEST(EstimateState, AFrameKeptAsUnchangedCarriesItsOwnTimestamp)
@@ -131,9 +130,9 @@ TEST(EstimateState, AFrameKeptAsUnchangedCarriesItsOwnTimestamp)
     const lumis::FrameOutputs& out = pipeline.process(&same, nullptr, lightsOnly());
     EXPECT_EQ(pipeline.stats(lumis::Stage::Lights).skipped_unchanged, 1);
     EXPECT_TRUE(out.lights_updated);
-    EXPECT_DOUBLE_EQ(out.lights.timestamp_s, 1.5);
-    EXPECT_EQ(out.lights.lights.size(), 1u);
-    EXPECT_EQ(toString(out.lights.state), std::string("not_ready"));
+    EXPECT_DOUBLE_EQ(out.estimate.timestamp_s, 1.5);
+    EXPECT_EQ(out.estimate.lights.size(), 1u);
+    EXPECT_EQ(toString(out.estimate.state), std::string("not_ready"));
     EXPECT_EQ(toString(EstimateState::Ok), std::string("ok"));
 }
 

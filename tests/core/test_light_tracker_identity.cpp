@@ -50,10 +50,10 @@ TEST(LightTracker, StaticLightsKeepTheirIdsWhateverTheInputOrder)
             lights.push_back(lightAt(truth[(k + static_cast<std::size_t>(f)) % truth.size()], 1.0 + 0.1 * static_cast<double>(k)));
         tracker.update(frameOf(lights), f);
         if (f < 2) {
-            EXPECT_TRUE(tracker.reportedLights().lights.empty()) << f;
+            EXPECT_TRUE(tracker.reportedLights().empty()) << f;
             continue;
         }
-        ASSERT_EQ(tracker.reportedLights().lights.size(), truth.size()) << f;
+        ASSERT_EQ(tracker.reportedLights().size(), truth.size()) << f;
         expectSameIds(tracker, truth, ids);
         for (std::size_t k = 0; k < truth.size(); ++k)
             EXPECT_LT(angleBetweenDeg(findId(tracker, ids[k])->light.direction, truth[k]), 1e-9);
@@ -132,14 +132,14 @@ TEST(LightTracker, SeamAndPoleCrossingsKeepTheId)
             tracker.update(frameOf({lightAt(d)}), f);
             if (f < 2)
                 continue;
-            ASSERT_EQ(tracker.reportedLights().ids.size(), 1u) << c << " " << f;
+            ASSERT_EQ(tracker.reportedLights().size(), 1u) << c << " " << f;
             if (id < 0) {
-                id = tracker.reportedLights().ids[0];
-                first_az = tracker.reportedLights().lights[0].azimuth_deg;
+                id = tracker.reportedLights()[0].id;
+                first_az = tracker.reportedLights()[0].azimuth_deg;
             }
-            EXPECT_EQ(tracker.reportedLights().ids[0], id) << c << " " << f;
-            EXPECT_LE(angleBetweenDeg(tracker.reportedLights().lights[0].direction, d), 2.0 + 1e-9) << c << " " << f;
-            last_az = tracker.reportedLights().lights[0].azimuth_deg;
+            EXPECT_EQ(tracker.reportedLights()[0].id, id) << c << " " << f;
+            EXPECT_LE(angleBetweenDeg(tracker.reportedLights()[0].direction, d), 2.0 + 1e-9) << c << " " << f;
+            last_az = tracker.reportedLights()[0].azimuth_deg;
         }
         EXPECT_GT(std::abs(last_az - first_az), 90.0) << c << ": the azimuth wrapped or flipped"; // (seam, pole)
     }
@@ -173,7 +173,7 @@ TEST(LightTracker, FrameIndexGapsScaleTheMotionNotTheHysteresis)
         const glm::dvec3 d = directionFromDegrees(1.5 * static_cast<double>(f), 0.0);
         tracker.update(frameOf({lightAt(d)}), f);
         ASSERT_EQ(tracker.tracks().size(), 1u) << f;
-        EXPECT_EQ(tracker.tracks()[0].id, 1);
+        EXPECT_EQ(tracker.tracks()[0].light.id, 1);
         if (u >= 5) { // the prediction covers the 3 frames: no lag
             EXPECT_LT(angleBetweenDeg(tracker.tracks()[0].light.direction, d), 0.05) << f;
         }
@@ -182,7 +182,7 @@ TEST(LightTracker, FrameIndexGapsScaleTheMotionNotTheHysteresis)
     EXPECT_NEAR(glm::length(t.motion_per_frame), radiansOf(1.5), radiansOf(0.01)); // per frame, not per update
     for (long long u = 30; u < 33; ++u) {
         tracker.update(frameOf({}), 3 * u);
-        EXPECT_EQ(tracker.reportedLights().ids.size(), u < 32 ? 1u : 0u) << "3 updates, not 3 frames";
+        EXPECT_EQ(tracker.reportedLights().size(), u < 32 ? 1u : 0u) << "3 updates, not 3 frames";
     }
 }
 
@@ -200,7 +200,7 @@ TEST(LightTracker, ANewLightIsReportedAfterConfirmFrames)
         for (long long f = 10; f < 20; ++f) {
             tracker.update(frameOf({lightAt(directionFromDegrees(50.0, 10.0))}), f);
             const bool due = f >= 10 + confirm - 1;
-            EXPECT_EQ(tracker.reportedLights().lights.size(), due ? 1u : 0u) << confirm << " " << f;
+            EXPECT_EQ(tracker.reportedLights().size(), due ? 1u : 0u) << confirm << " " << f;
             EXPECT_EQ(tracker.lastStats().confirmed, f == 10 + confirm - 1 ? 1 : 0) << confirm << " " << f;
             EXPECT_EQ(tracker.tracks()[0].state, due ? LightTrackState::Confirmed : LightTrackState::Tentative);
         }
@@ -221,8 +221,8 @@ TEST(LightTracker, SpuriousDetectionsAreNeverReported)
         tracker.update(frameOf(lights), f);
         discarded += tracker.lastStats().discarded;
         if (f >= 2) {
-            ASSERT_EQ(tracker.reportedLights().ids.size(), 1u) << f;
-            EXPECT_LT(angleBetweenDeg(tracker.reportedLights().lights[0].direction, real), 1e-9) << f;
+            ASSERT_EQ(tracker.reportedLights().size(), 1u) << f;
+            EXPECT_LT(angleBetweenDeg(tracker.reportedLights()[0].direction, real), 1e-9) << f;
         }
         EXPECT_LE(tracker.tracks().size(), 6u); // spurious tracks are given up within the window
     }
@@ -242,10 +242,10 @@ TEST(LightTracker, ASwitchedOffLightIsReportedForDropFramesMinusOneThenGone)
         int reported_after_off = 0;
         for (long long f = 20; f < 40; ++f) {
             tracker.update(frameOf({}), f);
-            if (!tracker.reportedLights().ids.empty()) {
+            if (!tracker.reportedLights().empty()) {
                 ++reported_after_off;
                 const TrackedLight& t = tracker.tracks().at(0);
-                EXPECT_EQ(t.id, last.id);
+                EXPECT_EQ(t.light.id, last.light.id);
                 EXPECT_EQ(t.state, LightTrackState::Coasting);
                 EXPECT_EQ(t.frames_missed, f - 19);
                 EXPECT_EQ(t.light.direction, last.light.direction) << "coasts with its last values, not extrapolated";
@@ -273,8 +273,8 @@ TEST(LightTracker, AFlickerKeepsTheIdAndCreatesNoLight)
             tracker.update(frameOf(off ? std::vector<Light>{} : std::vector<Light>{lightAt(d)}), f);
             created += tracker.lastStats().created;
             if (f >= 2) {
-                ASSERT_EQ(tracker.reportedLights().ids.size(), 1u) << gap << " " << f;
-                EXPECT_EQ(tracker.reportedLights().ids[0], 1) << gap << " " << f;
+                ASSERT_EQ(tracker.reportedLights().size(), 1u) << gap << " " << f;
+                EXPECT_EQ(tracker.reportedLights()[0].id, 1) << gap << " " << f;
                 EXPECT_EQ(tracker.tracks()[0].state, off ? LightTrackState::Coasting : LightTrackState::Confirmed);
             }
         }
@@ -294,7 +294,7 @@ TEST(LightTracker, ALightThatStopsWhileHiddenIsFoundWhereItWas)
         const glm::dvec3 d = directionFromDegrees(4.0 * static_cast<double>(std::min(f, 19LL)), 0.0);
         tracker.update(frameOf(hidden ? std::vector<Light>{} : std::vector<Light>{lightAt(d)}), f);
         ASSERT_EQ(tracker.tracks().size(), 1u) << f;
-        EXPECT_EQ(tracker.tracks()[0].id, 1) << f;
+        EXPECT_EQ(tracker.tracks()[0].light.id, 1) << f;
     }
 }
 
@@ -305,7 +305,7 @@ TEST(LightTracker, TheGateGrowsWithTheAngularRadius)
         LightTracker tracker;
         for (long long f = 0; f < 10; ++f)
             tracker.update(frameOf({lightAt(directionFromDegrees(f < 5 ? 0.0 : 8.0, 0.0), 1.0, radius)}), f);
-        EXPECT_EQ(tracker.tracks().back().id, radius > 5.0 ? 1 : 2) << radius;
+        EXPECT_EQ(tracker.tracks().back().light.id, radius > 5.0 ? 1 : 2) << radius;
     }
 }
 
@@ -364,11 +364,11 @@ TEST(LightTracker, EmptyInputManyLightsAndTheTrackLimit)
         EXPECT_EQ(limited.lastStats().unassigned, 36);
         if (f < 2)
             continue;
-        ASSERT_EQ(tracker.reportedLights().ids.size(), truth.size()) << f;
+        ASSERT_EQ(tracker.reportedLights().size(), truth.size()) << f;
         expectSameIds(tracker, truth, ids);
     }
     EXPECT_EQ(std::set<int>(ids.begin(), ids.end()).size(), truth.size());
-    EXPECT_GT(limited.reportedLights().lights.back().irradiance, 36.0); // the strongest 64 were kept
+    EXPECT_GT(limited.reportedLights().back().irradiance, 36.0); // the strongest 64 were kept
 }
 
 TEST(LightTracker, ResetForgetsTracksButNeverReusesIds)
@@ -376,13 +376,15 @@ TEST(LightTracker, ResetForgetsTracksButNeverReusesIds)
     LightTracker tracker;
     for (long long f = 0; f < 5; ++f)
         tracker.update(frameOf({lightAt(directionFromDegrees(0.0, 0.0))}), f);
-    ASSERT_EQ(tracker.reportedLights().ids, std::vector<int>{1});
+    ASSERT_EQ(tracker.reportedLights().size(), 1u);
+    ASSERT_EQ(tracker.reportedLights()[0].id, 1);
     tracker.reset();
     EXPECT_TRUE(tracker.tracks().empty());
-    EXPECT_TRUE(tracker.reportedLights().ids.empty());
+    EXPECT_TRUE(tracker.reportedLights().empty());
     for (long long f = 0; f < 5; ++f) // the frame index may start again after reset()
         tracker.update(frameOf({lightAt(directionFromDegrees(0.0, 0.0))}), f);
-    EXPECT_EQ(tracker.reportedLights().ids, std::vector<int>{2});
+    ASSERT_EQ(tracker.reportedLights().size(), 1u);
+    EXPECT_EQ(tracker.reportedLights()[0].id, 2);
     EXPECT_THROW(tracker.update(frameOf({}), 4), lumis::Error);
 }
 

@@ -71,7 +71,7 @@ TEST(LightTracker, AConstantAngularVelocityIsFollowedWithoutLag)
                 const glm::dvec3 d = alongCircle(circle.first, circle.second, speed * static_cast<double>(f));
                 tracker.update(frameOf({lightAt(d)}), f);
                 ASSERT_EQ(tracker.tracks().size(), 1u) << name << " " << speed << " " << f;
-                ASSERT_EQ(tracker.tracks()[0].id, 1) << name << " " << speed << " " << f;
+                ASSERT_EQ(tracker.tracks()[0].light.id, 1) << name << " " << speed << " " << f;
                 const double error = angleBetweenDeg(tracker.tracks()[0].light.direction, d);
                 EXPECT_LE(error, options.max_lag_deg + 1e-9) << name << " " << speed << " " << f; // the bound
                 (f < 15 ? startup : steady) = std::max(f < 15 ? startup : steady, error);
@@ -331,19 +331,19 @@ TEST(LightTracker, PhotometryIsSmoothedWithBoundedLagAndReportedStrongestFirst)
         const auto& r = tracker.reportedLights();
         if (f < 2)
             continue;
-        ASSERT_EQ(r.lights.size(), 2u);
-        EXPECT_GE(r.lights[0].irradiance, r.lights[1].irradiance) << f;
+        ASSERT_EQ(r.size(), 2u);
+        EXPECT_GE(r[0].irradiance, r[1].irradiance) << f;
         const TrackedLight* ta = findId(tracker, reportedIdNear(tracker, a));
         EXPECT_NEAR(ta->light.irradiance, la.irradiance, 0.2 * la.irradiance + 1e-12) << f;
-        EXPECT_DOUBLE_EQ(std::max({r.lights[1].color.r, r.lights[1].color.g, r.lights[1].color.b}), 1.0);
+        EXPECT_DOUBLE_EQ(std::max({r[1].color.r, r[1].color.g, r[1].color.b}), 1.0);
         if (f == 19) {
-            EXPECT_EQ(r.ids[0], reportedIdNear(tracker, b)) << "b (2) is stronger than a (1)";
+            EXPECT_EQ(r[0].id, reportedIdNear(tracker, b)) << "b (2) is stronger than a (1)";
         }
         if (f == 20) {
             EXPECT_DOUBLE_EQ(ta->light.irradiance, 2.4) << "the 20 % bound, not α, sets the step";
         }
         if (f == 39) {
-            EXPECT_EQ(r.ids[0], ta->id) << "a (3) is stronger now";
+            EXPECT_EQ(r[0].id, ta->light.id) << "a (3) is stronger now";
         }
         EXPECT_EQ(ta->light.saturated, f >= 32) << f; // a vote: 3 clipped measurements to flip
     }

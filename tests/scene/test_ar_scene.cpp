@@ -4,6 +4,7 @@
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

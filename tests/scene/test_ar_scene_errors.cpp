@@ -4,6 +4,7 @@
 // any work, and a frame that does not fit the camera is refused rather than drawn squeezed.
 #include <lumis/core/error.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 #include <lumis/scene/ar/detail/json_checks.hpp>
 #include "support/error_text.hpp"
 #include "support/temp_dir.hpp"

@@ -1,18 +1,22 @@
 // The live light rig: stable slots as lights move, vanished lights switched off, and a lit glTF
 // sphere rendered through the material library that follows the rig on the next frame.
 #include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
+#include "support/light_sequences.hpp"
 #include "support/synthetic_panorama.hpp"
 
 #include <gtest/gtest.h>
 #include <osg/NodeVisitor>
 #include <osgUtil/UpdateVisitor>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace {
 
@@ -26,35 +30,49 @@ void update(osg::Node& node)
     node.accept(visitor);
 }
 
-TEST(LightRig, SlotsFollowTheLightsAndVanishedLightsSwitchOff)
+lumis::Light trackedLight(int id, const glm::dvec3& direction, double irradiance)
+{
+    lumis::Light l = makeLight(direction, irradiance);
+    l.id = id;
+    return l;
+}
+
+TEST(LightRig, TrackedLightsKeepTheirSlotsAndVanishedLightsSwitchOff)
 {
     osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
     lumis::LightEstimate a;
-    a.lights = {makeLight(directionFromDegrees(0, 45), 3.0), makeLight(directionFromDegrees(90, 20), 1.0)};
+    a.lights = {trackedLight(7, directionFromDegrees(0, 45), 3.0), trackedLight(9, directionFromDegrees(90, 20), 1.0)};
     rig->setEstimate(a);
     update(*rig);
-    ASSERT_EQ(rig->slotsOfLastEstimate().size(), 2u);
-    const int first = rig->slotsOfLastEstimate()[0], second = rig->slotsOfLastEstimate()[1];
-    EXPECT_NE(first, second);
+    const int first = rig->slotOfLight(0), second = rig->slotOfLight(1);
+    ASSERT_EQ(first, 0) << "new ids take the lowest free slots";
+    ASSERT_EQ(second, 1);
+    EXPECT_EQ(rig->slotOfLight(2), -1);
+    EXPECT_EQ(rig->slotOfId(7), first);
+    EXPECT_EQ(rig->slotOfId(9), second);
+    EXPECT_EQ(rig->slotId(first), 7);
     EXPECT_EQ(rig->mainSlot(), first);
     EXPECT_TRUE(rig->slotActive(first) && rig->slotActive(second));
 
-    // Both move a little and swap strength: each keeps its slot.
+    // They swap strength (and so order): each keeps its slot, the main (shadow) slot follows.
     lumis::LightEstimate b;
-    b.lights = {makeLight(directionFromDegrees(92, 22), 5.0), makeLight(directionFromDegrees(4, 43), 2.0)};
+    b.lights = {trackedLight(9, directionFromDegrees(92, 22), 5.0), trackedLight(7, directionFromDegrees(4, 43), 2.0)};
     rig->setEstimate(b);
     update(*rig);
-    EXPECT_EQ(rig->slotsOfLastEstimate()[0], second);
-    EXPECT_EQ(rig->slotsOfLastEstimate()[1], first);
+    EXPECT_EQ(rig->slotOfLight(0), second);
+    EXPECT_EQ(rig->slotOfLight(1), first);
     EXPECT_EQ(rig->mainSlot(), second); // shadows now come from the stronger one
+    EXPECT_LT(lumis::test::angleBetweenDeg(rig->slotDirection(first), directionFromDegrees(4, 43)), 1e-9);
 
-    // The first light vanishes: its slot and its osg::LightSource switch off.
+    // Light 7 vanishes: its slot and its osg::LightSource switch off; a new light takes the
+    // lowest free slot, which is 7's old one.
     lumis::LightEstimate c;
-    c.lights = {makeLight(directionFromDegrees(93, 22), 5.0)};
+    c.lights = {trackedLight(9, directionFromDegrees(93, 22), 5.0)};
     rig->setEstimate(c);
     update(*rig);
-    EXPECT_EQ(rig->slotsOfLastEstimate()[0], second);
+    EXPECT_EQ(rig->slotOfLight(0), second);
     EXPECT_FALSE(rig->slotActive(first));
+    EXPECT_EQ(rig->slotOfId(7), -1);
     EXPECT_EQ(rig->lightSource(first)->getNodeMask(), 0u);
     EXPECT_NE(rig->lightSource(second)->getNodeMask(), 0u);
     osg::Vec3 e;
@@ -62,7 +80,93 @@ TEST(LightRig, SlotsFollowTheLightsAndVanishedLightsSwitchOff)
     EXPECT_EQ(e, osg::Vec3(0, 0, 0));
     // Without a new estimate nothing changes.
     update(*rig);
-    EXPECT_EQ(rig->slotsOfLastEstimate()[0], second);
+    EXPECT_EQ(rig->slotOfLight(0), second);
+
+    c.lights.push_back(trackedLight(12, directionFromDegrees(-40, 60), 1.0));
+    rig->setEstimate(c);
+    update(*rig);
+    EXPECT_EQ(rig->slotOfId(12), first);
+    EXPECT_EQ(rig->slotOfId(9), second);
+}
+
+TEST(LightRig, UntrackedLightsTakeSlotsInOrderAndOnlyTheStrongestEightAreDrawn)
+{
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    lumis::LightEstimate many;
+    for (int k = 0; k < 10; ++k)
+        many.lights.push_back(makeLight(directionFromDegrees(30.0 * k, 20.0), 10.0 - k)); // id 0: untracked
+    rig->setEstimate(many);
+    update(*rig);
+    for (int k = 0; k < lumis::LightRig::kMaxLights; ++k)
+        EXPECT_EQ(rig->slotOfLight(static_cast<std::size_t>(k)), k);
+    EXPECT_EQ(rig->slotOfLight(8), -1);
+    EXPECT_EQ(rig->slotOfLight(9), -1);
+    EXPECT_EQ(rig->getStateSet()->getUniform("u_light_count")->getNumElements(), 1u);
+    int count = 0;
+    rig->getStateSet()->getUniform("u_light_count")->get(count);
+    EXPECT_EQ(count, lumis::LightRig::kMaxLights);
+
+    // Drawing no direct light (a scene whose materials read only the ambient) keeps the SH.
+    many.ambient_sh.coefficients[0] = glm::dvec3(0.25);
+    rig->setEstimate(many, 0);
+    update(*rig);
+    EXPECT_EQ(rig->mainSlot(), -1);
+    rig->getStateSet()->getUniform("u_light_count")->get(count);
+    EXPECT_EQ(count, 0);
+    osg::Vec3 sh0;
+    rig->getStateSet()->getUniform("u_sh")->getElement(0, sh0);
+    EXPECT_FLOAT_EQ(sh0.x(), 0.25f);
+}
+
+// Two lights whose paths cross, through the light tracker into the rig: at the crossing each is
+// nearer the other's last direction than its own (so matching by direction would swap them), yet
+// each keeps its id and with it its slot, from its first report to the last frame.
+TEST(LightRig, TwoLightsThatCrossPathsKeepTheirSlots)
+{
+    // Opposite ways at 4°/frame (within the tracker's 5° gate before it knows their motion), 1°
+    // apart in elevation: side by side at frame 10 (∓2°), past each other at 11.
+    const auto a_at = [](int f) { return directionFromDegrees(-42.0 + 4.0 * f, 30.0); };
+    const auto b_at = [](int f) { return directionFromDegrees(42.0 - 4.0 * f, 31.0); };
+    using lumis::test::angleBetweenDeg;
+    ASSERT_LT(angleBetweenDeg(a_at(11), b_at(10)), 0.5 * angleBetweenDeg(a_at(11), a_at(10)));
+    ASSERT_LT(angleBetweenDeg(b_at(11), a_at(10)), 0.5 * angleBetweenDeg(b_at(11), b_at(10)));
+
+    lumis::LightTracker tracker;
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    std::map<int, int> slot_of_id;
+    std::map<int, bool> light_of_id; // true: A
+    int frames_with_both = 0;
+    for (int f = 0; f < 24; ++f) {
+        const glm::dvec3 a = a_at(f), b = b_at(f);
+        lumis::LightEstimate detections;
+        detections.lights = {makeLight(a, f < 10 ? 2.0 : 1.0), makeLight(b, f < 10 ? 1.0 : 2.0)};
+        tracker.update(detections, f);
+        lumis::LightEstimate reported;
+        reported.lights = tracker.reportedLights();
+        rig->setEstimate(reported);
+        update(*rig);
+        if (reported.lights.size() != 2)
+            continue;
+        ++frames_with_both;
+        for (std::size_t k = 0; k < 2; ++k) {
+            const lumis::Light& l = reported.lights[k];
+            ASSERT_GT(l.id, 0);
+            const int slot = rig->slotOfLight(k);
+            ASSERT_EQ(rig->slotOfId(l.id), slot);
+            if (!slot_of_id.count(l.id))
+                slot_of_id[l.id] = slot;
+            EXPECT_EQ(slot, slot_of_id[l.id]) << "light " << l.id << " changed slots at frame " << f;
+            // The slot follows its own light: A is the one moving towards +azimuth.
+            const bool is_a = angleBetweenDeg(l.direction, a) < angleBetweenDeg(l.direction, b);
+            // Within the tracker's documented bound of the measurement (max_lag_deg).
+            EXPECT_LE(angleBetweenDeg(rig->slotDirection(slot), is_a ? a : b), tracker.options().max_lag_deg + 1e-9) << "frame " << f;
+            if (!light_of_id.count(l.id))
+                light_of_id[l.id] = is_a;
+            EXPECT_EQ(is_a, light_of_id[l.id]) << "id " << l.id << " jumped to the other light at frame " << f;
+        }
+    }
+    EXPECT_GE(frames_with_both, 18);
+    EXPECT_EQ(slot_of_id.size(), 2u) << "two ids, never renumbered";
 }
 
 TEST(LightRig, LitSphereFollowsTheLightOnTheNextFrame)

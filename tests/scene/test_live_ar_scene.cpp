@@ -7,6 +7,7 @@
 #include <lumis/core/pipeline/frame_pipeline.hpp>
 #include <lumis/core/sphere/equirect.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
 #include "support/synthetic_panorama.hpp"
 
@@ -100,9 +101,9 @@ TEST(LiveArScene, PipelineFramesDriveTheNodesAndTheCompositeFollowsAMovingLight)
     const lumis::Frame frame = stillFrame(pano);
     const lumis::FrameOutputs& out = pipeline.process(&frame, nullptr, live.demand(false));
     ASSERT_TRUE(out.lights_updated);
-    ASSERT_GE(out.lights.lights.size(), 1u);
+    ASSERT_GE(out.estimate.lights.size(), 1u);
     EXPECT_EQ(out.cube_map, nullptr); // a diffuse scene builds no cube map
-    const glm::dvec3 lamp = out.lights.lights[0].direction; // `out` is overwritten by the next frame
+    const glm::dvec3 lamp = out.estimate.lights[0].direction; // `out` is overwritten by the next frame
     live.apply(out);
     live.render(camera);
     const lumis::ArFrame first = live.render(camera);
@@ -120,10 +121,10 @@ TEST(LiveArScene, PipelineFramesDriveTheNodesAndTheCompositeFollowsAMovingLight)
     const lumis::Frame turned_frame = stillFrame(turned);
     const lumis::FrameOutputs& moved = pipeline.process(&turned_frame, nullptr, live.demand(false));
     ASSERT_TRUE(moved.lights_updated);
-    ASSERT_GE(moved.lights.lights.size(), 1u);
-    const double turn = lumis::test::angleBetweenDeg(moved.lights.lights[0].direction, lamp);
+    ASSERT_GE(moved.estimate.lights.size(), 1u);
+    const double turn = lumis::test::angleBetweenDeg(moved.estimate.lights[0].direction, lamp);
     // Two directions at elevation e, 90° apart in azimuth: cos(angle) = sin² e.
-    const double e = lumis::equirect::radians(moved.lights.lights[0].elevation_deg);
+    const double e = lumis::equirect::radians(moved.estimate.lights[0].elevation_deg);
     EXPECT_NEAR(turn, lumis::equirect::degrees(std::acos(std::sin(e) * std::sin(e))), 0.5);
     live.apply(moved);
     const lumis::ArFrame second = live.render(camera);

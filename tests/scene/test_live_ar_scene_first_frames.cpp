@@ -43,8 +43,8 @@ TEST(LiveArSceneFirstFrames, TheFirstFramesCompositeIsLitLikeALaterOne)
     for (int i = 0; i < 4; ++i) {
         frame.timestamp_s = 0.04 * i;
         const lumis::FrameOutputs& out = pipeline.process(&frame, nullptr, live.demand(false));
-        states.push_back(out.lights.state);
-        EXPECT_DOUBLE_EQ(out.lights.timestamp_s, frame.timestamp_s);
+        states.push_back(out.estimate.state);
+        EXPECT_DOUBLE_EQ(out.estimate.timestamp_s, frame.timestamp_s);
         live.apply(out);
         if (i == 0)
             live.render(camera); // programs compile, the shadow map settles
@@ -55,7 +55,9 @@ TEST(LiveArSceneFirstFrames, TheFirstFramesCompositeIsLitLikeALaterOne)
 
     // The same scene without its lamp (what frame 0 showed before): the test can tell them apart.
     lumis::LiveArScene unlit(description, w, h);
-    unlit.setLights(lumis::LightEstimate{}, pipeline.process(&frame, nullptr, unlit.demand(false)).sh);
+    lumis::LightEstimate ambient_only = pipeline.process(&frame, nullptr, unlit.demand(false)).estimate;
+    ambient_only.lights.clear();
+    unlit.setLights(ambient_only);
     unlit.render(camera);
     const cv::Mat without_lamp = unlit.render(camera).composite;
 

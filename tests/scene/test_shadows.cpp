@@ -225,8 +225,12 @@ TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
     // fill light that casts no shadow (not the main light) but still lights the plane.
     const glm::dvec3 l = lumis::test::directionFromDegrees(30.0, 50.0);
     const glm::dvec3 fill = lumis::test::directionFromDegrees(-90.0, 30.0);
+    // Tracked lights (ids 1 and 2): the rig keeps each in its slot by id.
+    lumis::Light main_light = makeLight(l, 3.0), fill_light = makeLight(fill, 0.5);
+    main_light.id = 1;
+    fill_light.id = 2;
     lumis::LightEstimate estimate;
-    estimate.lights = {makeLight(l, 3.0), makeLight(fill, 0.5)};
+    estimate.lights = {main_light, fill_light};
     const osg::Vec2d predicted = osg::Vec2d(-l.x, -l.y) / std::hypot(l.x, l.y);
     const osg::Vec3d target(predicted.x() * 0.15, predicted.y() * 0.15, 0.0);
 
@@ -254,8 +258,8 @@ TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
     // number −1 would map every light and put the highest slot on shadowTexture0's unit, so the
     // first history fails unless the light number follows the rig's main slot.
     lumis::LightEstimate main_first, fill_first;
-    main_first.lights = {makeLight(l, 3.0)};
-    fill_first.lights = {makeLight(fill, 0.5)};
+    main_first.lights = {main_light};
+    fill_first.lights = {fill_light};
     for (const auto& [history, main_slot, label] :
          {std::tuple{&main_first, 0, "main_first"}, std::tuple{&fill_first, 1, "fill_first"}}) {
         SCOPED_TRACE(label);

@@ -59,7 +59,7 @@ inline double degreesPast(const glm::dvec3& d, const glm::dvec3& stop, const glm
 inline const TrackedLight* findId(const LightTracker& tracker, int id)
 {
     for (const TrackedLight& t : tracker.tracks())
-        if (t.id == id)
+        if (t.light.id == id)
             return &t;
     return nullptr;
 }
@@ -70,11 +70,11 @@ inline int reportedIdNear(const LightTracker& tracker, const glm::dvec3& directi
     const auto& r = tracker.reportedLights();
     int best = -1;
     double best_angle = 180.0;
-    for (std::size_t i = 0; i < r.lights.size(); ++i) {
-        const double a = angleBetweenDeg(r.lights[i].direction, direction);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = angleBetweenDeg(r[i].direction, direction);
         if (a < best_angle) {
             best_angle = a;
-            best = r.ids[i];
+            best = r[i].id;
         }
     }
     return best;

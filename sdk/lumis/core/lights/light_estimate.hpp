@@ -24,6 +24,8 @@ struct LightPolarization {
 };
 
 struct Light {
+    int id = 0;                          // identity across frames: the LightTracker's stable id (> 0,
+                                         // never reused); 0 = not tracked (a one-shot detection)
     glm::dvec3 direction{0.0, 0.0, 1.0}; // unit vector from the scene towards the light (world)
     double azimuth_deg = 0.0;            // from +Y towards +X, (−180, 180]
     double elevation_deg = 0.0;          // +90 is the zenith (+Z)

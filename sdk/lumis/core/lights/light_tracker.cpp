@@ -177,8 +177,7 @@ void LightTracker::reset()
 {
     tracks_.clear();
     filter_.clear();
-    reported_.lights.clear();
-    reported_.ids.clear();
+    reported_.clear();
     stats_ = {};
     has_frame_ = false;
 }
@@ -321,8 +320,8 @@ void LightTracker::matchTier(bool established)
     std::sort(candidates_.begin(), candidates_.end(), [this](const Candidate& a, const Candidate& b) {
         if (a.angle_deg != b.angle_deg)
             return a.angle_deg < b.angle_deg;
-        const int ida = tracks_[static_cast<std::size_t>(a.track)].id;
-        const int idb = tracks_[static_cast<std::size_t>(b.track)].id;
+        const int ida = tracks_[static_cast<std::size_t>(a.track)].light.id;
+        const int idb = tracks_[static_cast<std::size_t>(b.track)].light.id;
         return ida != idb ? ida < idb : a.detection < b.detection;
     });
     for (const Candidate& c : candidates_) {
@@ -461,10 +460,10 @@ void LightTracker::correctDirection(std::size_t slot, const glm::dvec3& z, long 
 void LightTracker::startTrack(const Light& detection, const glm::dvec3& direction, long long frame_index)
 {
     TrackedLight t;
-    t.id = next_id_;
+    t.light = detection;
+    t.light.id = next_id_;
     // Unique for 2^31 − 1 tracks (a year at 60 fps with a new spurious detection every frame).
     next_id_ = next_id_ == std::numeric_limits<int>::max() ? 1 : next_id_ + 1;
-    t.light = detection;
     t.light.direction = direction;
     setAnglesFromDirection(t.light);
     t.frames_seen = 1;
@@ -491,14 +490,11 @@ void LightTracker::buildReport()
     std::sort(order_.begin(), order_.end(), [this](int a, int b) {
         const TrackedLight& ta = tracks_[static_cast<std::size_t>(a)];
         const TrackedLight& tb = tracks_[static_cast<std::size_t>(b)];
-        return ta.light.irradiance != tb.light.irradiance ? ta.light.irradiance > tb.light.irradiance : ta.id < tb.id;
+        return ta.light.irradiance != tb.light.irradiance ? ta.light.irradiance > tb.light.irradiance : ta.light.id < tb.light.id;
     });
-    reported_.lights.clear();
-    reported_.ids.clear();
-    for (const int i : order_) {
-        reported_.lights.push_back(tracks_[static_cast<std::size_t>(i)].light);
-        reported_.ids.push_back(tracks_[static_cast<std::size_t>(i)].id);
-    }
+    reported_.clear();
+    for (const int i : order_)
+        reported_.push_back(tracks_[static_cast<std::size_t>(i)].light);
 }
 
 } // namespace lumis

@@ -100,8 +100,8 @@ enum class LightTrackState {
 };
 
 struct TrackedLight {
-    int id = 0;                         // stable, never reused by this tracker (even after reset())
-    Light light;                        // the filtered light (azimuth/elevation follow its direction)
+    Light light;                        // the filtered light (azimuth/elevation follow its direction);
+                                        // light.id: stable, never reused by this tracker (even after reset())
     LightTrackState state = LightTrackState::Tentative;
     int frames_seen = 0;                // updates in which a detection matched it
     int frames_missed = 0;              // consecutive updates without one (0 when matched)
@@ -111,13 +111,6 @@ struct TrackedLight {
     glm::dvec3 measured_direction{0.0, 0.0, 1.0}; // its last matched detection (unit)
     glm::dvec3 motion_per_frame{0.0};   // the filter's motion estimate: radians per frame, tangent at
                                         // light.direction (kept, not applied, while coasting)
-};
-
-// The lights to show, strongest (by filtered irradiance) first, with their ids: Confirmed and
-// Coasting tracks. `lights` can replace LightEstimate::lights.
-struct ReportedLights {
-    std::vector<Light> lights;
-    std::vector<int> ids;
 };
 
 struct LightTrackerStats {
@@ -144,7 +137,9 @@ public:
     const std::vector<TrackedLight>& update(const LightEstimate& detections, long long frame_index);
 
     const std::vector<TrackedLight>& tracks() const { return tracks_; }
-    const ReportedLights& reportedLights() const { return reported_; }
+    // The lights to show, strongest (by filtered irradiance) first, each with its id: Confirmed and
+    // Coasting tracks. They can replace LightEstimate::lights.
+    const std::vector<Light>& reportedLights() const { return reported_; }
     const LightTrackerStats& lastStats() const { return stats_; }
     const LightTrackerOptions& options() const { return options_; }
 
@@ -177,7 +172,7 @@ private:
     double motion_gain_ = 0.0; // β (options_.velocity_smoothing or the critically damped value)
     std::vector<TrackedLight> tracks_;
     std::vector<FilterState> filter_;
-    ReportedLights reported_;
+    std::vector<Light> reported_;
     LightTrackerStats stats_;
     int next_id_ = 1;
     long long last_frame_ = 0;

@@ -41,6 +41,15 @@ LightDetectionOptions FramePipelineOptions::liveDetectionOptions()
     return o;
 }
 
+FramePipelineOptions FramePipelineOptions::stillFrame(const PinholeCamera& camera)
+{
+    FramePipelineOptions o;
+    o.detection = LightDetectionOptions{};
+    o.filter_lights = false;
+    o.registered_camera = camera;
+    return o;
+}
+
 CubeMapUpdateOptions FramePipelineOptions::liveCubeMapOptions()
 {
     CubeMapUpdateOptions o;
@@ -75,7 +84,7 @@ FramePipeline::FramePipeline(FramePipelineOptions options)
     if (options_.dual_fisheye)
         stitcher_ = std::make_unique<DualFisheyeStitcher>(*options_.dual_fisheye, options_.stitched_width);
     last_run_.fill(std::numeric_limits<long long>::min() / 2);
-    out_.lights.state = EstimateState::NotReady; // no 360° frame yet
+    out_.estimate.state = EstimateState::NotReady; // no 360° frame yet
 }
 
 FramePipeline::~FramePipeline() = default;
@@ -133,7 +142,7 @@ FramePipeline::Due FramePipeline::schedule(const PipelineDemand& demand, bool ha
     due.prefilter = dueBy(Stage::Prefilter, demand.glossy_environment, have_pano);
     const bool local_needed = !demand.local_samples.empty();
     due.local = dueBy(Stage::LocalSamples, local_needed, have_ar);
-    due.tracking = dueBy(Stage::Tracking, demand.camera_pose || local_needed, have_ar);
+    due.tracking = dueBy(Stage::Tracking, (demand.camera_pose || local_needed) && !options_.registered_camera, have_ar);
     due.decode_ar = have_ar && (demand.ar_frame || due.tracking || due.local);
     return due;
 }
@@ -155,7 +164,7 @@ const FrameOutputs& FramePipeline::process(const Frame* panorama_frame, const Fr
         runPrefilter(due);
     }
     if (out_.lights_updated)
-        out_.lights.timestamp_s = out_.timestamp_s; // the capture time of the frame it stands for
+        out_.estimate.timestamp_s = out_.timestamp_s; // the capture time of the frame it stands for
     if (!cube_.empty())
         out_.cube_map = &cube_;
     if (ar_frame) {
@@ -236,25 +245,21 @@ void FramePipeline::runPanoramaStages(Due& due)
         if (options_.filter_lights) {
             filterLights(last_detection_);
         } else {
-            out_.lights = last_detection_;
-            out_.lights.state = EstimateState::Ok;
-            out_.light_ids.clear();
-            for (std::size_t k = 0; k < out_.lights.lights.size(); ++k)
-                out_.light_ids.push_back(static_cast<int>(k));
+            out_.estimate = last_detection_; // untracked: every id stays 0
+            out_.estimate.state = EstimateState::Ok;
             out_.lights_updated = true;
         }
         lights_reference_ = change_meter_.cells();
         recordRun(Stage::Lights, msSince(start));
 
         // The ambient SH comes with detection (its projection is part of the detection's time).
-        start = Clock::now();
-        out_.sh = out_.lights.ambient_sh;
         out_.sh_updated = true;
-        recordRun(Stage::AmbientSh, msSince(start));
+        recordRun(Stage::AmbientSh, 0.0);
     }
     if (due.sh_full) {
         const auto start = Clock::now();
-        out_.sh = projectToSh(panorama_.rgb, ShProjectionOptions{256});
+        out_.estimate.sh = projectToSh(panorama_.rgb, ShProjectionOptions{256});
+        out_.estimate.ambient_sh = out_.estimate.sh; // no direct lights: the whole map is ambient
         out_.sh_updated = true;
         sh_reference_ = change_meter_.cells();
         recordRun(Stage::AmbientSh, msSince(start));
@@ -273,30 +278,29 @@ void FramePipeline::filterLights(const LightEstimate& detections)
 {
     const std::vector<TrackedLight>& tracks = light_tracker_.update(detections, frames_);
     ++filter_updates_;
-    const ReportedLights& reported = light_tracker_.reportedLights();
+    const std::vector<Light>& reported = light_tracker_.reportedLights();
     // Ready once a light was confirmed, or once the filter has had enough updates to confirm one
     // (a room without lights is then known to have none).
-    filter_ready_ = filter_ready_ || !reported.lights.empty() || filter_updates_ >= options_.light_filter.confirm_frames;
-    out_.lights = detections;
+    filter_ready_ = filter_ready_ || !reported.empty() || filter_updates_ >= options_.light_filter.confirm_frames;
+    // Copy-assigned into the last frame's buffers: no allocation once they have grown.
+    out_.estimate = detections;
     out_.lights_updated = true;
     if (filter_ready_) {
-        out_.lights.lights = reported.lights;
-        out_.light_ids = reported.ids;
-        out_.lights.state = EstimateState::Ok;
+        out_.estimate.lights = reported;
+        out_.estimate.state = EstimateState::Ok;
         return;
     }
     // Not ready: the raw detections, so the first frames are lit, each with the id of the track
-    // it started (the id it keeps once confirmed); −1 for one the filter skipped as invalid.
-    out_.lights.state = EstimateState::NotReady;
-    out_.light_ids.assign(out_.lights.lights.size(), -1);
-    for (std::size_t k = 0; k < out_.lights.lights.size(); ++k) {
-        const glm::dvec3 d = out_.lights.lights[k].direction;
+    // it started (the id it keeps once confirmed); 0 for one the filter skipped as invalid.
+    out_.estimate.state = EstimateState::NotReady;
+    for (std::size_t k = 0; k < out_.estimate.lights.size(); ++k) {
+        const glm::dvec3 d = out_.estimate.lights[k].direction;
         const double length = glm::length(d);
         if (!(length > 0.0) || !std::isfinite(length))
             continue;
         for (const TrackedLight& t : tracks)
             if (t.last_seen_frame == frames_ && t.frames_missed == 0 && glm::dot(t.measured_direction, d / length) > 1.0 - 1e-12) {
-                out_.light_ids[k] = t.id;
+                out_.estimate.lights[k].id = t.light.id;
                 break;
             }
     }
@@ -345,10 +349,17 @@ void FramePipeline::runArStages(const Frame& frame, const PipelineDemand& demand
     if (due.local) {
         start = Clock::now();
         out_.local_samples.clear();
-        if (out_.tracking && out_.tracking->state != TrackingState::NeverSeen) {
+        const PinholeCamera* camera = options_.registered_camera ? &*options_.registered_camera
+                                      : out_.tracking && out_.tracking->state != TrackingState::NeverSeen ? &out_.tracking->camera
+                                                                                                          : nullptr;
+        const cv::Mat* pixels = &ar_rgb8_;
+        if (frame.format == PixelFormat::RgbFloat) {
+            decodeToLinear(frame, ar_linear_);
+            pixels = &ar_linear_;
+        }
+        if (camera) {
             for (const LocalSampleRequest& request : demand.local_samples) {
-                const LocalSample* sample =
-                    local_sampler_.update(request.object_id, frames_, ar_rgb8_, out_.tracking->camera, request.bounds);
+                const LocalSample* sample = local_sampler_.update(request.object_id, frames_, *pixels, *camera, request.bounds);
                 if (sample)
                     out_.local_samples[request.object_id] = sample;
             }

@@ -36,6 +36,9 @@ struct FramePipelineOptions {
     // The AR camera: needed when the demand asks for its pose or for local samples.
     std::optional<CameraIntrinsics> ar_intrinsics;
     MarkerTrackerOptions marker;
+    // An AR camera whose pose is known and fixed (a still frame, a calibrated rig): local samples
+    // are cut with it and no marker is tracked. AR frames must then have its size.
+    std::optional<PinholeCamera> registered_camera;
     // Run a stage at most every N frames (1 = every frame). Indexed by Stage.
     std::array<int, kStageCount> interval = filledIntervals(1);
     // Light detection, the full-map SH and the cube map keep their last result while the 360°
@@ -46,6 +49,9 @@ struct FramePipelineOptions {
     int max_unchanged_frames = 30;
 
     static LightDetectionOptions liveDetectionOptions(); // working width 256 (docs/lights.md)
+    // One still frame (lumis render): full-resolution detection, no light filter (a single frame
+    // has nothing to filter), and the AR camera registered where the scene file puts it.
+    static FramePipelineOptions stillFrame(const PinholeCamera& camera);
     // 128² faces: their prefiltered chain costs half of 256²'s (docs/live.md).
     static CubeMapUpdateOptions liveCubeMapOptions();
     static std::array<int, kStageCount> filledIntervals(int every);
@@ -57,25 +63,25 @@ struct FrameOutputs {
     long long frame_index = -1;
     double timestamp_s = 0.0;
     const Panorama* panorama = nullptr;  // the linear 360° map, when it was decoded this frame
-    LightEstimate lights;                // filtered when the filter is on (strongest first); on a
-                                         // frame kept as unchanged the filter runs on the last
-                                         // detections, so lights_updated can be true then.
-                                         // lights.state: NotReady before the first 360° frame and
-                                         // while the filter has confirmed no light yet and had
-                                         // fewer than confirm_frames updates: lights are then the
-                                         // raw detections (the first frames are lit); Ok after.
-                                         // lights.timestamp_s: the capture time of the frame the
-                                         // estimate was last updated for.
-    std::vector<int> light_ids;          // stable id of each entry of lights.lights (while NotReady:
-                                         // the id its track keeps once confirmed)
+    // The light estimate: filtered when the filter is on (strongest first, each light with its
+    // tracker id); on a frame kept as unchanged the filter runs on the last detections, so
+    // lights_updated can be true then. estimate.state: NotReady before the first 360° frame and
+    // while the filter has confirmed no light yet and had fewer than confirm_frames updates: the
+    // lights are then the raw detections (the first frames are lit), each with the id its track
+    // keeps once confirmed (0 for one the filter skipped as invalid); Ok after.
+    // estimate.timestamp_s: the capture time of the frame it was last updated for.
+    // estimate.ambient_sh is the one ambient SH the scene adds: the map without its lights when
+    // the lights are computed, else the whole map's (then equal to estimate.sh); sh_updated says
+    // when it changed.
+    LightEstimate estimate;
     bool lights_updated = false;
-    SphericalHarmonics sh;               // ambient SH (lights removed) or the full map's SH
     bool sh_updated = false;
     const CubeMap* cube_map = nullptr;
     int cube_faces_rebuilt = 0;
     const PrefilteredCubeMap* prefiltered = nullptr;
     bool prefiltered_updated = false;
-    const cv::Mat* ar_frame = nullptr;   // CV_8UC3 sRGB RGB, when decoded this frame
+    const cv::Mat* ar_frame = nullptr;   // CV_8UC3 sRGB RGB, when decoded this frame (local samples
+                                         // of a float AR frame are cut from its linear pixels)
     std::optional<TrackingResult> tracking;
     std::map<int, const LocalSample*> local_samples; // objects in view (sample maybe from earlier)
     std::array<double, kStageCount> stage_ms{};      // this frame's time per stage, −1 = did not run
@@ -141,6 +147,7 @@ private:
 
     // AR path.
     cv::Mat ar_rgb8_;
+    cv::Mat ar_linear_; // the AR frame's linear pixels when it came as float (HDR stays HDR)
     std::unique_ptr<MarkerTracker> marker_tracker_;
     LocalSampler local_sampler_;
 };

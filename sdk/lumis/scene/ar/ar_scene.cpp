@@ -1,19 +1,13 @@
 #include <lumis/scene/ar/ar_scene.hpp>
 
-#include <lumis/core/environment/cube_map_builder.hpp>
-#include <lumis/core/environment/specular_prefilter.hpp>
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/core/io/file_io.hpp>
-#include <lumis/core/lights/detect_incident_lights.hpp>
 #include <lumis/scene/ar/detail/json_checks.hpp>
-#include <lumis/scene/live/live_ar_scene.hpp>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <span>
@@ -153,11 +147,6 @@ const json& field(const std::string& file, const json& j, const std::string& pat
     return *value;
 }
 
-double msSince(std::chrono::steady_clock::time_point t)
-{
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 json parseScene(const std::string& path)
 {
     const std::string text = readFileBytes(path, kMaxArSceneFileBytes, "scene file");
@@ -273,19 +262,6 @@ ArScene readScene(const std::string& path, const json& j, const std::string& def
     return s;
 }
 
-// The intrinsics refer to the camera's size: a frame of another size is scaled to it, which only
-// keeps the geometry when the aspect ratios agree.
-void checkFrameFitsCamera(const ArScene& scene, cv::Size frame)
-{
-    const double camera_aspect = static_cast<double>(scene.camera.width) / scene.camera.height;
-    const double frame_aspect = static_cast<double>(frame.width) / frame.height;
-    if (std::abs(frame_aspect / camera_aspect - 1.0) > kMaxFrameAspectMismatch)
-        throw Error(scene.file + ": the frame '" + scene.frame + "' is " + std::to_string(frame.width) + " × " +
-                    std::to_string(frame.height) + " but $.camera is " + std::to_string(scene.camera.width) + " × " +
-                    std::to_string(scene.camera.height) +
-                    ": their aspect ratios differ, so the frame would be drawn squeezed (give the camera the frame's size)");
-}
-
 } // namespace
 
 ArScene loadArScene(const std::string& path, const std::string& default_materials, const ArSceneLoadOptions& options)
@@ -296,60 +272,6 @@ ArScene loadArScene(const std::string& path, const std::string& default_material
     } catch (const json::exception& e) { // a check above missed a type: still name the file
         throw Error(path + ": " + e.what());
     }
-}
-
-ArRenderResult renderArScene(const ArScene& scene, int width, int height)
-{
-    if (width < 0 || height < 0 || width > kMaxArCameraSide || height > kMaxArCameraSide ||
-        static_cast<long long>(width) * height > kMaxArCameraPixels)
-        throw Error(scene.file + ": a render size of " + std::to_string(width) + " × " + std::to_string(height) +
-                    " is outside 1 to " + std::to_string(kMaxArCameraSide) + " per side and " + std::to_string(kMaxArCameraPixels) +
-                    " pixels (kMaxArCameraSide, kMaxArCameraPixels)");
-    // The frame first: a frame that does not fit the camera is refused before any work.
-    const cv::Mat camera = readLinearImage(scene.frame).rgb;
-    checkFrameFitsCamera(scene, camera.size());
-
-    ArRenderResult result;
-    auto t = std::chrono::steady_clock::now();
-    const Panorama pano = loadPanorama(scene.panorama);
-    result.estimate = detectIncidentLights(pano);
-    result.timing.estimate_ms = msSince(t);
-
-    t = std::chrono::steady_clock::now();
-    CubeMapBuilder builder;
-    CubeMap cube;
-    builder.build(pano, 128, CubeMapFormat::Float, cube);
-    SpecularPrefilter prefilter;
-    PrefilteredCubeMap chain;
-    prefilter.build(cube, SpecularPrefilterOptions{5, 16}, chain);
-    result.timing.environment_ms = msSince(t);
-
-    t = std::chrono::steady_clock::now();
-    LiveArScene live(scene, width, height);
-    live.setLights(result.estimate, result.estimate.ambient_sh);
-    live.setEnvironment(cube, &chain);
-    live.setCamera(scene.camera);
-    // Objects lit by the image around them get their local sample from the frame (taken at the
-    // camera's own resolution, which the intrinsics refer to).
-    cv::Mat at_camera_size = camera;
-    if (camera.cols != scene.camera.width || camera.rows != scene.camera.height)
-        cv::resize(camera, at_camera_size, cv::Size(scene.camera.width, scene.camera.height), 0, 0, cv::INTER_AREA);
-    for (const LocalSampleRequest& request : live.demand(false).local_samples) {
-        const auto sample = sampleAroundObject(at_camera_size, scene.camera, request.bounds);
-        live.setLocalSample(request.object_id, sample ? &*sample : nullptr);
-    }
-    result.timing.upload_ms = msSince(t);
-
-    live.render(camera); // first frame: programs compile, the shadow map settles
-    const ArFrame frame = live.render(camera);
-    result.timing.draw_ms = frame.render_ms;
-    result.timing.readback_ms = live.lastRenderTiming().readback_ms * 3.0; // three passes
-    result.timing.composite_ms = frame.composite_ms;
-    result.composite = frame.composite;
-    result.with_virtual = frame.with_virtual;
-    result.real_only = frame.real_only;
-    result.mask = frame.mask;
-    return result;
 }
 
 } // namespace lumis

@@ -1,12 +1,11 @@
 #pragma once
-// AR scene files (JSON) and rendering one AR frame from them: the light estimate of the
-// panorama, the environment probe, the virtual objects with their materials, the catcher floor,
-// shadows, and the differential composite over the AR camera frame (docs/rendering.md).
+// AR scene files (JSON): the AR camera, its frame and the 360° panorama, the real floor (the
+// shadow catcher) and the virtual objects with their materials (docs/rendering.md). LiveArScene
+// (live/live_ar_scene.hpp) builds the graph from one; renderArScene (live/still_frame.hpp)
+// renders one frame of it.
 #include <lumis/core/spatial/pinhole_camera.hpp>
-#include <lumis/core/lights/light_estimate.hpp>
 
 #include <glm/vec3.hpp>
-#include <opencv2/core/mat.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -60,23 +59,5 @@ struct ArSceneLoadOptions {
 // mistyped value, an unknown key (with the nearest known one), an asset that is missing, not a
 // regular file, or outside the scene's folder.
 ArScene loadArScene(const std::string& path, const std::string& default_materials, const ArSceneLoadOptions& options = {});
-
-struct ArRenderTiming {
-    double estimate_ms = 0, environment_ms = 0, upload_ms = 0, draw_ms = 0, readback_ms = 0, composite_ms = 0;
-};
-
-struct ArRenderResult {
-    LightEstimate estimate;
-    cv::Mat composite;                  // CV_32FC3 linear, the AR frame
-    cv::Mat with_virtual, real_only, mask;
-    ArRenderTiming timing;
-};
-
-// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics). The
-// frame must have the camera's size, or its aspect ratio within kMaxFrameAspectMismatch (it is
-// then scaled to the camera's size, which the intrinsics refer to); any other frame is refused
-// with an Error naming both sizes rather than drawn squeezed.
-inline constexpr double kMaxFrameAspectMismatch = 0.01; // relative
-ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
 
 } // namespace lumis

@@ -140,11 +140,9 @@ PipelineDemand LiveArScene::demand(bool tracked_camera) const
     return d;
 }
 
-void LiveArScene::setLights(const LightEstimate& lights, const SphericalHarmonics& ambient_sh)
+void LiveArScene::setLights(const LightEstimate& estimate)
 {
-    LightEstimate estimate = lights;
-    estimate.ambient_sh = ambient_sh;
-    impl_->rig->setEstimate(estimate);
+    impl_->rig->setEstimate(estimate, impl_->base_demand.lights ? LightRig::kMaxLights : 0);
 }
 
 void LiveArScene::setEnvironment(const CubeMap& cube, const PrefilteredCubeMap* prefiltered)
@@ -172,10 +170,8 @@ void LiveArScene::setCamera(const PinholeCamera& camera)
 
 void LiveArScene::apply(const FrameOutputs& outputs)
 {
-    if (outputs.lights_updated || outputs.sh_updated) {
-        const PipelineDemand& d = impl_->base_demand;
-        setLights(d.lights ? outputs.lights : LightEstimate{}, outputs.sh);
-    }
+    if (outputs.lights_updated || outputs.sh_updated)
+        setLights(outputs.estimate);
     if (outputs.cube_map && (outputs.cube_faces_rebuilt > 0 || outputs.prefiltered_updated))
         setEnvironment(*outputs.cube_map, impl_->base_demand.glossy_environment ? outputs.prefiltered : nullptr);
     for (const auto& [id, sample] : outputs.local_samples)

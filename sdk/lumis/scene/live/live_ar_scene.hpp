@@ -32,7 +32,9 @@ public:
     // One frame of pipeline outputs into the nodes (only what was updated is uploaded).
     void apply(const FrameOutputs& outputs);
     // The same parts one by one (a still estimate, tests).
-    void setLights(const LightEstimate& lights, const SphericalHarmonics& ambient_sh);
+    // The rig draws the estimate's lights (when the materials read direct lights) and its
+    // ambient_sh; tracked lights keep their slots by id (LightRig).
+    void setLights(const LightEstimate& estimate);
     void setEnvironment(const CubeMap& cube, const PrefilteredCubeMap* prefiltered);
     void setLocalSample(int object_id, const LocalSample* sample);
     void setCamera(const PinholeCamera& camera);

@@ -1,9 +1,8 @@
 #include <lumis/scene/nodes/light_rig.hpp>
 
-#include <glm/geometric.hpp>
 #include <osg/NodeCallback>
 
-#include <cmath>
+#include <algorithm>
 
 namespace lumis {
 namespace {
@@ -53,58 +52,79 @@ LightRig::LightRig()
     setUpdateCallback(new ApplyEstimate);
 }
 
-void LightRig::setEstimate(const LightEstimate& estimate)
+void LightRig::setEstimate(const LightEstimate& estimate, int max_lights)
 {
+    Snapshot snapshot;
+    const int drawn = std::clamp(max_lights, 0, kMaxLights);
+    snapshot.count = static_cast<int>(std::min(estimate.lights.size(), static_cast<std::size_t>(drawn)));
+    for (int i = 0; i < snapshot.count; ++i) {
+        const Light& l = estimate.lights[static_cast<std::size_t>(i)];
+        snapshot.lights[static_cast<std::size_t>(i)] = {l.id, l.direction, l.irradiance_rgb, l.shadow_softness};
+    }
+    snapshot.ambient_sh = estimate.ambient_sh;
     std::lock_guard<std::mutex> lock(mutex_);
-    pending_ = estimate;
+    pending_ = snapshot;
+    has_pending_ = true;
+}
+
+int LightRig::slotOfLight(std::size_t index) const
+{
+    return index < static_cast<std::size_t>(lights_applied_) ? slot_of_light_[index] : -1;
+}
+
+int LightRig::slotOfId(int id) const
+{
+    for (int k = 0; id > 0 && k < kMaxLights; ++k)
+        if (drawn_[static_cast<std::size_t>(k)].active && drawn_[static_cast<std::size_t>(k)].id == id)
+            return k;
+    return -1;
+}
+
+// Tracked lights keep the slot their id holds; the rest take the lowest free slots, in order.
+void LightRig::assignSlots(const Snapshot& snapshot)
+{
+    std::array<bool, kMaxLights> taken{};
+    for (int i = 0; i < snapshot.count; ++i) {
+        int slot = slotOfId(snapshot.lights[static_cast<std::size_t>(i)].id);
+        if (slot >= 0 && taken[static_cast<std::size_t>(slot)])
+            slot = -1; // an id given twice: the second is a light of its own
+        slot_of_light_[static_cast<std::size_t>(i)] = slot;
+        if (slot >= 0)
+            taken[static_cast<std::size_t>(slot)] = true;
+    }
+    int next_free = 0;
+    for (int i = 0; i < snapshot.count; ++i) {
+        int& slot = slot_of_light_[static_cast<std::size_t>(i)];
+        if (slot >= 0)
+            continue;
+        while (taken[static_cast<std::size_t>(next_free)]) // count ≤ kMaxLights: a free slot exists
+            ++next_free;
+        slot = next_free;
+        taken[static_cast<std::size_t>(slot)] = true;
+    }
+    for (int k = 0; k < kMaxLights; ++k)
+        drawn_[static_cast<std::size_t>(k)].active = taken[static_cast<std::size_t>(k)];
+    lights_applied_ = snapshot.count;
 }
 
 void LightRig::applyPending()
 {
-    std::optional<LightEstimate> estimate;
+    Snapshot snapshot;
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        estimate.swap(pending_);
+        if (!has_pending_)
+            return;
+        snapshot = pending_;
+        has_pending_ = false;
     }
-    if (!estimate)
-        return;
+    assignSlots(snapshot);
+    main_slot_ = snapshot.count > 0 ? slot_of_light_[0] : -1;
 
-    // Keep identities: each light (strongest first) takes the free active slot whose light was
-    // nearest (within 20°), else a free slot.
-    std::array<bool, kMaxLights> taken{};
-    slots_of_last_.assign(estimate->lights.size(), -1);
-    for (std::size_t i = 0; i < estimate->lights.size(); ++i) {
-        const glm::dvec3 d = estimate->lights[i].direction;
-        int best = -1;
-        double best_cos = std::cos(20.0 * 3.14159265358979 / 180.0);
-        for (int k = 0; k < kMaxLights; ++k) {
-            const auto ks = static_cast<std::size_t>(k);
-            if (taken[ks] || !active_[ks])
-                continue;
-            const double c = glm::dot(directions_[ks], d);
-            if (c > best_cos) {
-                best_cos = c;
-                best = k;
-            }
-        }
-        for (int k = 0; best < 0 && k < kMaxLights; ++k)
-            if (!taken[static_cast<std::size_t>(k)] && !active_[static_cast<std::size_t>(k)])
-                best = k;
-        for (int k = 0; best < 0 && k < kMaxLights; ++k) // a vanished light's slot
-            if (!taken[static_cast<std::size_t>(k)])
-                best = k;
-        if (best >= 0) {
-            taken[static_cast<std::size_t>(best)] = true;
-            slots_of_last_[i] = best;
-        }
-    }
-
-    main_slot_ = slots_of_last_.empty() ? -1 : slots_of_last_[0];
     int highest = -1;
     for (int k = 0; k < kMaxLights; ++k) {
         const auto ks = static_cast<std::size_t>(k);
-        active_[ks] = taken[ks];
-        if (!taken[ks]) {
+        if (!drawn_[ks].active) {
+            drawn_[ks].id = 0;
             sources_[ks]->setNodeMask(0);
             irradiance_->setElement(static_cast<unsigned>(k), osg::Vec3());
             shadowed_->setElement(static_cast<unsigned>(k), 0.0f);
@@ -113,13 +133,12 @@ void LightRig::applyPending()
         highest = k;
         sources_[ks]->setNodeMask(~0u);
     }
-    for (std::size_t i = 0; i < estimate->lights.size(); ++i) {
-        const int k = slots_of_last_[i];
-        if (k < 0)
-            continue;
-        const Light& l = estimate->lights[i];
+    for (int i = 0; i < snapshot.count; ++i) {
+        const RigLight& l = snapshot.lights[static_cast<std::size_t>(i)];
+        const int k = slot_of_light_[static_cast<std::size_t>(i)];
         const auto ks = static_cast<std::size_t>(k);
-        directions_[ks] = l.direction;
+        drawn_[ks].id = l.id;
+        drawn_[ks].direction = l.direction;
         const osg::Vec3 irradiance = toOsg(l.irradiance_rgb);
         osg::Light* light = sources_[ks]->getLight();
         light->setPosition(osg::Vec4(toOsg(l.direction), 0.0f));
@@ -132,9 +151,9 @@ void LightRig::applyPending()
     }
     // Lights are looped up to the highest active slot (inactive ones below it carry zero).
     count_->set(highest + 1);
-    softness_->set(main_slot_ >= 0 ? static_cast<float>(estimate->lights[0].shadow_softness) : 0.0f);
+    softness_->set(main_slot_ >= 0 ? static_cast<float>(snapshot.lights[0].shadow_softness) : 0.0f);
     for (unsigned k = 0; k < 9; ++k)
-        sh_->setElement(k, toOsg(estimate->ambient_sh.coefficients[k]));
+        sh_->setElement(k, toOsg(snapshot.ambient_sh.coefficients[k]));
 }
 
 } // namespace lumis

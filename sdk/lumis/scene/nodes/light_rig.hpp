@@ -2,18 +2,25 @@
 // The estimated lights as a live OSG node: one directional osg::LightSource per light slot plus
 // the uniforms the material library reads (u_light_*, u_sh; materials/shaders/common.glsl).
 // setEstimate() may be called from any thread; the rig applies the latest estimate in its update
-// traversal. Slots keep their identity as lights move (a light is matched to the slot whose
-// light was nearest), and the slots of lights that vanished are switched off. Nothing is
-// allocated per frame.
+// traversal.
+//
+// Identity comes from the estimate: a light with an id (Light::id > 0, from the LightTracker)
+// keeps its slot for as long as it is reported, whatever it crosses or however its strength
+// changes; a new id takes the lowest free slot; the slots of ids no longer reported switch off.
+// Lights without an id (0: a one-shot detection) take free slots in order. Only the
+// kMaxLights strongest lights are drawn. Nothing is allocated per estimate: the rig keeps a
+// fixed-size copy of what it draws, not the estimate.
+#include <lumis/core/environment/spherical_harmonics.hpp>
 #include <lumis/core/lights/light_estimate.hpp>
 
+#include <glm/vec3.hpp>
 #include <osg/Group>
 #include <osg/LightSource>
 #include <osg/Uniform>
 
 #include <array>
+#include <cstddef>
 #include <mutex>
-#include <optional>
 
 namespace lumis {
 
@@ -23,14 +30,19 @@ public:
 
     LightRig();
 
-    // Lights the rig with this estimate from the next update traversal on.
-    void setEstimate(const LightEstimate& estimate);
+    // Lights the rig with this estimate (its strongest `max_lights` lights, at most kMaxLights,
+    // and its ambient_sh) from the next update traversal on. 0 lights: the ambient only (a scene
+    // whose materials read no direct light).
+    void setEstimate(const LightEstimate& estimate, int max_lights = kMaxLights);
 
-    // Slot of each light in the last applied estimate (same order as its lights), −1 if it found
-    // no slot (more than kMaxLights lights).
-    const std::vector<int>& slotsOfLastEstimate() const { return slots_of_last_; }
-    bool slotActive(int slot) const { return active_[static_cast<std::size_t>(slot)]; }
-    glm::dvec3 slotDirection(int slot) const { return directions_[static_cast<std::size_t>(slot)]; }
+    // Of the last applied estimate: the slot of its light `index` (strongest first), −1 when it
+    // has none (beyond kMaxLights, or no such light).
+    int slotOfLight(std::size_t index) const;
+    // The slot a tracked light holds, −1 when no light with this id is drawn (ids are > 0).
+    int slotOfId(int id) const;
+    bool slotActive(int slot) const { return drawn_[static_cast<std::size_t>(slot)].active; }
+    int slotId(int slot) const { return drawn_[static_cast<std::size_t>(slot)].id; }
+    glm::dvec3 slotDirection(int slot) const { return drawn_[static_cast<std::size_t>(slot)].direction; }
     osg::LightSource* lightSource(int slot) { return sources_[static_cast<std::size_t>(slot)].get(); }
     // The slot of the strongest light: the one shadows are cast from (−1 without lights).
     int mainSlot() const { return main_slot_; }
@@ -39,14 +51,34 @@ public:
     void applyPending();
 
 private:
+    struct RigLight {
+        int id = 0;
+        glm::dvec3 direction{0.0, 0.0, 1.0};
+        glm::dvec3 irradiance_rgb{0.0};
+        double shadow_softness = 0.0;
+    };
+    // What the rig draws of one estimate: trivially copyable, so handing it over allocates nothing.
+    struct Snapshot {
+        std::array<RigLight, kMaxLights> lights{}; // the strongest, in the estimate's order
+        int count = 0;
+        SphericalHarmonics ambient_sh;
+    };
+    struct Slot {
+        bool active = false;
+        int id = 0;
+        glm::dvec3 direction{0.0, 0.0, 1.0};
+    };
+    void assignSlots(const Snapshot& snapshot);
+
     std::array<osg::ref_ptr<osg::LightSource>, kMaxLights> sources_;
-    std::array<bool, kMaxLights> active_{};
-    std::array<glm::dvec3, kMaxLights> directions_{};
+    std::array<Slot, kMaxLights> drawn_{};
+    std::array<int, kMaxLights> slot_of_light_{}; // per light of the last applied snapshot
+    int lights_applied_ = 0;
     osg::ref_ptr<osg::Uniform> count_, direction_, irradiance_, shadowed_, sh_, softness_;
-    std::vector<int> slots_of_last_;
     int main_slot_ = -1;
     std::mutex mutex_;
-    std::optional<LightEstimate> pending_;
+    Snapshot pending_;
+    bool has_pending_ = false;
 };
 
 } // namespace lumis

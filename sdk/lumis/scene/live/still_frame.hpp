@@ -1,0 +1,33 @@
+#pragma once
+// One AR frame from a scene file (lumis render): the scene's 360° panorama and AR camera frame go
+// through one FramePipeline run (FramePipelineOptions::stillFrame: full-resolution detection,
+// the camera registered where the scene puts it), whose outputs a LiveArScene applies and renders
+// as the differential composite (docs/rendering.md). Estimation happens in core, once; a live
+// stream and a still frame are lit by the same code.
+#include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
+
+#include <opencv2/core/mat.hpp>
+
+namespace lumis {
+
+struct ArRenderTiming {
+    double estimate_ms = 0, environment_ms = 0, upload_ms = 0, draw_ms = 0, readback_ms = 0, composite_ms = 0;
+};
+
+struct ArRenderResult {
+    LightEstimate estimate;
+    cv::Mat composite;                  // CV_32FC3 linear, the AR frame
+    cv::Mat with_virtual, real_only, mask;
+    ArRenderTiming timing;
+};
+
+// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics). The
+// frame must have the camera's size, or its aspect ratio within kMaxFrameAspectMismatch (it is
+// then scaled to the camera's size, which the intrinsics refer to); any other frame is refused
+// with an Error naming both sizes rather than drawn squeezed. The lights are always estimated
+// (the result reports them); the environment and local samples only when a material reads them.
+inline constexpr double kMaxFrameAspectMismatch = 0.01; // relative
+ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
+
+} // namespace lumis
