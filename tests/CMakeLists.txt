@@ -70,20 +70,48 @@ add_test(NAME cli.environment COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lum
 # The scene layer (OpenSceneGraph, EGL offscreen rendering, glTF).
 if(LUMIS_BUILD_SCENE)
   file(GLOB LUMIS_SCENE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
-  if(LUMIS_SCENE_TESTS)
-    add_executable(lumis_scene_tests ${LUMIS_SCENE_TESTS})
-    target_link_libraries(lumis_scene_tests PRIVATE lumis::scene lumis_test_support GTest::gtest_main
+  # Tests that make an OpenGL context (EGL) go in their own binary, labelled `gl`: on a machine
+  # without EGL, `ctest -LE gl` runs everything else (tools/test.sh checks that with EGL disabled).
+  # A file that renders names one of these.
+  set(LUMIS_GL_USERS "OffscreenRenderer|HeadlessGlContext|LiveArScene|renderArScene|ArCompositor")
+  set(LUMIS_SCENE_GL_TESTS)
+  set(LUMIS_SCENE_PLAIN_TESTS)
+  foreach(test_source IN LISTS LUMIS_SCENE_TESTS)
+    file(READ ${test_source} test_text)
+    if(test_text MATCHES "${LUMIS_GL_USERS}")
+      list(APPEND LUMIS_SCENE_GL_TESTS ${test_source})
+    else()
+      list(APPEND LUMIS_SCENE_PLAIN_TESTS ${test_source})
+    endif()
+  endforeach()
+  foreach(kind IN ITEMS PLAIN GL)
+    if(NOT LUMIS_SCENE_${kind}_TESTS)
+      continue()
+    endif()
+    if(kind STREQUAL "GL")
+      set(binary lumis_scene_gl_tests)
+    else()
+      set(binary lumis_scene_tests)
+    endif()
+    add_executable(${binary} ${LUMIS_SCENE_${kind}_TESTS})
+    target_link_libraries(${binary} PRIVATE lumis::scene lumis_test_support GTest::gtest_main
                           opencv_imgcodecs opencv_imgproc lumis_warnings)
-    target_compile_definitions(lumis_scene_tests PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}"
+    target_compile_definitions(${binary} PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_DIR}"
                                LUMIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                LUMIS_OSG_PLUGIN_DIR="${PROJECT_BINARY_DIR}/osgPlugins")
-    gtest_discover_tests(lumis_scene_tests DISCOVERY_TIMEOUT 120)
-  endif()
+    if(kind STREQUAL "GL")
+      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS gl)
+    else()
+      gtest_discover_tests(${binary} DISCOVERY_TIMEOUT 120)
+    endif()
+  endforeach()
 endif()
 if(LUMIS_BUILD_SCENE)
   add_test(NAME install.embedding_sample COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedding -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_embedding.cmake)
-  set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT})
+  set_tests_properties(install.embedding_sample PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT} LABELS gl)
+  # These render (lumis render, lumis live --scene).
+  set_tests_properties(cli.live cli.outputs PROPERTIES LABELS gl)
 endif()
 
 # Every file the documents name exists (docs/*.md, README.md, data/README.shared.md).

@@ -37,6 +37,11 @@ fi
 
 tools/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+# A machine without EGL runs `ctest -LE gl`: with EGL's vendor library hidden, every test not
+# labelled gl must still pass (a test that renders without the label fails here).
+__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json \
+  ctest --test-dir build --output-on-failure -j"$(nproc)" -LE gl > build/no_egl.log 2>&1 ||
+  { tail -n 60 build/no_egl.log >&2; echo "lumis: a test without the gl label needs EGL" >&2; exit 1; }
 # The benchmarks must keep running (their figures are in docs/, never asserted).
 smoke() {
   if ! "$@" --benchmark_min_time=0.01 > build/bench_smoke.log 2>&1; then
