@@ -15,6 +15,9 @@
 #include <osgUtil/UpdateVisitor>
 
 #include <algorithm>
+#include <cstdlib>
+#include <new>
+#include <string>
 #include <cmath>
 #include <map>
 
@@ -207,3 +210,58 @@ TEST(LightRig, LitSphereFollowsTheLightOnTheNextFrame)
 }
 
 } // namespace
+
+// light_rig.hpp promises no allocation per estimate: count the heap allocations of this thread
+// while a tracked estimate of 10 lights is handed over and applied, after the first one.
+namespace allocations {
+thread_local long long count = 0;
+thread_local bool counting = false;
+} // namespace allocations
+
+TEST(LightRig, HandingOverAndApplyingAnEstimateAllocatesNothing)
+{
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    lumis::LightEstimate estimate;
+    for (int k = 0; k < 10; ++k)
+        estimate.lights.push_back(trackedLight(k + 1, directionFromDegrees(30.0 * k, 20.0), 10.0 - k));
+    estimate.rejected.push_back({makeLight(directionFromDegrees(0, -30), 0.1), lumis::RejectionReason::Glare,
+                                 "a detail string long enough to need the heap"});
+    rig->setEstimate(estimate);
+    rig->applyPending();
+    allocations::count = 0;
+    allocations::counting = true;
+    for (int f = 0; f < 100; ++f) {
+        estimate.lights[0].direction = directionFromDegrees(0.5 * f, 20.0);
+        std::swap(estimate.lights[1], estimate.lights[2]); // order changes, ids keep their slots
+        rig->setEstimate(estimate);
+        rig->applyPending();
+    }
+    allocations::counting = false;
+    EXPECT_EQ(allocations::count, 0);
+    EXPECT_EQ(rig->slotOfId(1), 0);
+    // The counter works: a std::string of 100 characters allocates.
+    allocations::counting = true;
+    const std::string heap(100, 'x');
+    allocations::counting = false;
+    EXPECT_GE(allocations::count, 1) << heap.size();
+}
+
+// Counting replacements of the global allocation functions (this test binary only).
+void* operator new(std::size_t size)
+{
+    if (allocations::counting)
+        ++allocations::count;
+    if (void* p = std::malloc(size == 0 ? 1 : size))
+        return p;
+    throw std::bad_alloc();
+}
+// GCC 12 takes the free() of a pointer from this operator new for a mismatch once both inline.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
