@@ -4,6 +4,7 @@
 #include <lumis/core/image/color.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/environment_probe.hpp>
 #include <lumis/scene/nodes/horizontal_plane.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
@@ -69,9 +70,9 @@ LiveArScene::LiveArScene(const ArScene& scene, int width, int height) : impl_(st
     s.rig = new LightRig;
     osg::StateSet* root_state = s.rig->getOrCreateStateSet();
     s.probe.apply(*root_state);
-    s.camera_position = new osg::Uniform("u_camera_position", osg::Vec3(0, 0, 0));
+    s.camera_position = new osg::Uniform(kCameraPositionUniform, osg::Vec3(0, 0, 0));
     root_state->addUniform(s.camera_position);
-    root_state->addUniform(new osg::Uniform("u_linear_output", true));
+    root_state->addUniform(new osg::Uniform(kLinearOutputUniform, true));
 
     // The real floor, modelled for differential rendering: receives the objects' shadows.
     const MaterialDefinition& lambert = material("lambert", "$.catcher");

@@ -25,12 +25,12 @@ LightRig::LightRig()
 {
     setName("lumis LightRig");
     osg::StateSet* state = getOrCreateStateSet();
-    count_ = new osg::Uniform("u_light_count", 0);
-    direction_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, "u_light_direction", kMaxLights);
-    irradiance_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, "u_light_irradiance", kMaxLights);
-    shadowed_ = new osg::Uniform(osg::Uniform::FLOAT, "u_light_shadowed", kMaxLights);
-    sh_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, "u_sh", 9);
-    softness_ = new osg::Uniform("u_shadow_softness", 0.0f);
+    count_ = new osg::Uniform(kLightCountUniform, 0);
+    direction_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kLightDirectionUniform, kMaxLights);
+    irradiance_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kLightIrradianceUniform, kMaxLights);
+    shadowed_ = new osg::Uniform(osg::Uniform::FLOAT, kLightShadowedUniform, kMaxLights);
+    sh_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kShUniform, kShCoefficientCount);
+    softness_ = new osg::Uniform(kShadowSoftnessUniform, 0.0f);
     for (osg::Uniform* u : {count_.get(), direction_.get(), irradiance_.get(), shadowed_.get(), sh_.get(), softness_.get()}) {
         u->setDataVariance(osg::Object::DYNAMIC);
         state->addUniform(u);
@@ -47,7 +47,7 @@ LightRig::LightRig()
         irradiance_->setElement(static_cast<unsigned>(k), osg::Vec3());
         shadowed_->setElement(static_cast<unsigned>(k), 0.0f);
     }
-    for (unsigned k = 0; k < 9; ++k)
+    for (unsigned k = 0; k < kShCoefficientCount; ++k)
         sh_->setElement(k, osg::Vec3());
     setUpdateCallback(new ApplyEstimate);
 }
@@ -152,7 +152,7 @@ void LightRig::applyPending()
     // Lights are looped up to the highest active slot (inactive ones below it carry zero).
     count_->set(highest + 1);
     softness_->set(main_slot_ >= 0 ? static_cast<float>(snapshot.lights[0].shadow_softness) : 0.0f);
-    for (unsigned k = 0; k < 9; ++k)
+    for (unsigned k = 0; k < kShCoefficientCount; ++k)
         sh_->setElement(k, toOsg(snapshot.ambient_sh.coefficients[k]));
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The estimated lights as a live OSG node: one directional osg::LightSource per light slot plus
-// the uniforms the material library reads (u_light_*, u_sh; materials/shaders/common.glsl).
+// the uniforms the material library reads (u_light_*, u_sh: shader_interface.hpp).
 // setEstimate() may be called from any thread; the rig applies the latest estimate in its update
 // traversal.
 //
@@ -12,6 +12,7 @@
 // fixed-size copy of what it draws, not the estimate.
 #include <lumis/core/environment/spherical_harmonics.hpp>
 #include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <glm/vec3.hpp>
 #include <osg/Group>
@@ -26,7 +27,7 @@ namespace lumis {
 
 class LightRig : public osg::Group {
 public:
-    static constexpr int kMaxLights = 8; // MAX_LIGHTS in common.glsl
+    static constexpr int kMaxLights = lumis::kMaxLights; // shader_interface.hpp (LUMIS_MAX_LIGHTS)
 
     LightRig();
 
