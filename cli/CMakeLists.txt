@@ -1,6 +1,12 @@
 find_package(nlohmann_json REQUIRED)
-add_executable(lumis main.cpp lights_command.cpp cubemap_command.cpp sh_command.cpp live_command.cpp geometry_commands.cpp)
-target_link_libraries(lumis PRIVATE lumis::core nlohmann_json::nlohmann_json lumis_warnings)
+# CLI11 (Debian: libcli11-dev, header-only): only command_line.cpp includes it (command.hpp says why).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(lumis main.cpp command_line.cpp command_table.cpp option_values.cpp light_json.cpp
+               lights_command.cpp cubemap_command.cpp sh_command.cpp live_command.cpp
+               planes_command.cpp mesh_command.cpp compare_command.cpp)
+target_link_libraries(lumis PRIVATE lumis::core nlohmann_json::nlohmann_json CLI11::CLI11 lumis_warnings)
+# `lumis --version` and `lumis COMMAND --version` print the project's version.
+set_source_files_properties(command_line.cpp PROPERTIES COMPILE_DEFINITIONS "LUMIS_VERSION=\"${PROJECT_VERSION}\"")
 if(LUMIS_BUILD_SCENE)
   target_sources(lumis PRIVATE render_command.cpp)
   target_link_libraries(lumis PRIVATE lumis::scene)

@@ -1,6 +1,5 @@
 // `lumis cubemap PANO --size N --out DIR [--cross]`: writes the six cube faces (EXR for HDR input,
 // PNG otherwise) and optionally a horizontal cross to look at (docs/environment.md).
-#include "cli_args.hpp"
 #include "command.hpp"
 #include "outputs.hpp"
 #include "progress.hpp"
@@ -15,18 +14,18 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace lumis::cli {
 namespace {
 
-constexpr const char* kCubemapUsage =
-    "usage: lumis cubemap PANO --size N --out DIR [--cross]\n"
-    "  --size N    face size in pixels (each face is N x N), 1 to 4096 (about 8.5 GB of memory at 4096)\n"
-    "  --out DIR   folder for px, nx, py, ny, pz, nz (.exr for HDR input, .png otherwise); created if missing\n"
-    "  --cross     also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)\n"
-    "  the files replace the old ones together: a failure leaves the previous set\n";
+struct CubemapArguments {
+    std::string path, out;
+    int size = 0;
+    bool cross = false;
+};
 
 static_assert(kMaxCubeFaceSize == 4096, "the --size help text names the face-size limit");
 
@@ -46,45 +45,12 @@ cv::Mat horizontalCross(const CubeMap& cube)
     return cross;
 }
 
-} // namespace
-
-int cubemapCommand(std::span<char* const> args)
+int runCubemap(const CubemapArguments& a)
 {
-    std::string path, out;
-    int size = 0;
-    bool cross = false;
-    for (std::size_t k = 0; k < args.size(); ++k) {
-        const std::string a = args[k];
-        if (a == "--help" || a == "-h") {
-            std::fputs(kCubemapUsage, stdout);
-            return 0;
-        } else if (a == "--size") {
-            // kMaxCubeFaceSize bounds the memory. Measured peak (1024x512 EXR, all faces and
-            // their encoded files held until the set is renamed): 2.2 GB at 2048, 8.5 GB at 4096.
-            if (k + 1 >= args.size() || !parseWholeNumber(args[++k], size) || size < 1 || size > kMaxCubeFaceSize)
-                return usageError("cubemap", "--size needs a face size in pixels (1 to " + std::to_string(kMaxCubeFaceSize) + ")",
-                                  kCubemapUsage);
-        } else if (a == "--out") {
-            if (k + 1 >= args.size())
-                return usageError("cubemap", "--out needs a folder", kCubemapUsage);
-            out = args[++k];
-        } else if (a == "--cross") {
-            cross = true;
-        } else if (!a.empty() && a[0] == '-') {
-            return usageError("cubemap", "unknown option '" + a + "'", kCubemapUsage);
-        } else if (path.empty()) {
-            path = a;
-        } else {
-            return usageError("cubemap", "only one panorama, got '" + path + "' and '" + a + "'", kCubemapUsage);
-        }
-    }
-    if (path.empty())
-        return usageError("cubemap", "missing the panorama file", kCubemapUsage);
-    if (size == 0)
-        return usageError("cubemap", "missing --size", kCubemapUsage);
-    if (out.empty())
-        return usageError("cubemap", "missing --out", kCubemapUsage);
-
+    const std::string& path = a.path;
+    const std::string& out = a.out;
+    const int size = a.size;
+    const bool cross = a.cross;
     // The folder is made and checked before any work: a run that cannot write stops here.
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
@@ -143,6 +109,24 @@ int cubemapCommand(std::span<char* const> args)
     for (const std::string& file : files)
         std::printf("%s\n", file.c_str());
     return 0;
+}
+
+} // namespace
+
+RunCommand declareCubemap(CommandOptions& o)
+{
+    auto a = std::make_shared<CubemapArguments>();
+    o.positional("PANO", a->path, "the equirectangular panorama (EXR, HDR, PNG, JPEG)");
+    // kMaxCubeFaceSize bounds the memory. Measured peak (1024x512 EXR, all faces and their
+    // encoded files held until the set is renamed): 2.2 GB at 2048, 8.5 GB at 4096.
+    o.value("--size", "N", "face size in pixels (each face is N x N), 1 to 4096 (about 8.5 GB of memory at 4096)",
+            readWhole(a->size, 1, kMaxCubeFaceSize, "needs a face size in pixels (1 to " + std::to_string(kMaxCubeFaceSize) + ")"),
+            Given::Required);
+    o.text("--out", a->out, "DIR", "folder for px, nx, py, ny, pz, nz (.exr for HDR input, .png otherwise); created if missing",
+           Given::Required);
+    o.flag("--cross", a->cross, "also write cross.exr/.png: a horizontal cross (+Y above; -X +Z +X -Z; -Y below)");
+    o.notes("the files replace the old ones together: a failure leaves the previous set");
+    return [a] { return runCubemap(*a); };
 }
 
 } // namespace lumis::cli

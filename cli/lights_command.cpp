@@ -1,7 +1,9 @@
 // `lumis lights PANO`: prints the detected lights as a table or as JSON (docs/lights.md).
-#include "cli_args.hpp"
 #include "command.hpp"
+#include "elapsed.hpp"
 #include "json_output.hpp"
+#include "light_json.hpp"
+#include "outputs.hpp"
 #include "sh_json.hpp"
 
 #include <lumis/core/error.hpp>
@@ -13,59 +15,24 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lumis::cli {
 namespace {
 
-constexpr const char* kLightsUsage =
-    "usage: lumis lights PANO [options]\n"
-    "  --mode sphere|thesis   detection pipeline (default sphere)\n"
-    "  --max-res W            working resolution: detect regions at most W pixels wide (default 1024, 0 = full)\n"
-    "  --min-power F          drop lights below this fraction of the map's irradiance (default 0.005)\n"
-    "  --merge-angle DEG      lights closer than this become one (default 1)\n"
-    "  --max-lights N         keep at most N lights (default 16)\n"
-    "  --json                 print JSON instead of a table\n"
-    "polarization (docs/polarization.md):\n"
-    "  --pol A:FILE,B:FILE,…  captures through a polarizer at A, B, … degrees (3 or more; e.g.\n"
-    "                         0:a.exr,45:b.exr,90:c.exr,135:d.exr): lights are found in their S0 and\n"
-    "                         clear reflections are rejected; PANO is then not given\n"
-    "  --mosaic FILE          a polarization-mosaic sensor image (2x2: 90 45 / 135 0), instead of --pol\n"
-    "  --filter-chain A,B,…   PANO was shot through polarizing films at these angles (e.g. 0,45,90)\n"
-    "  --min-dolp X           never call a region polarized below this DoLP (default 0.05)\n"
-    "  --reject-uncertain     also reject lights whose polarization could not be judged (saturated)\n";
-
-int usage(const std::string& message) { return usageError("lights", message, kLightsUsage); }
-
-nlohmann::json lightJson(const Light& l)
-{
-    nlohmann::json j = {
-            {"direction", {l.direction.x, l.direction.y, l.direction.z}},
-            {"azimuth_deg", l.azimuth_deg},
-            {"elevation_deg", l.elevation_deg},
-            {"color", {l.color.r, l.color.g, l.color.b}},
-            {"intensity", l.intensity},
-            {"relative_intensity", l.relative_intensity},
-            {"irradiance", l.irradiance},
-            {"irradiance_rgb", {l.irradiance_rgb.r, l.irradiance_rgb.g, l.irradiance_rgb.b}},
-            {"solid_angle_sr", l.solid_angle_sr},
-            {"angular_radius_deg", l.angular_radius_deg},
-            {"shadow_softness", l.shadow_softness},
-            {"saturated", l.saturated},
-    };
-    if (l.polarization.measured)
-        j["polarization"] = {{"dolp", l.polarization.dolp},
-                             {"aolp_deg", l.polarization.aolp_deg},
-                             {"dolp_threshold", l.polarization.dolp_threshold},
-                             {"uncertain", l.polarization.uncertain}};
-    return j;
-}
+struct LightsArguments {
+    std::string path, pol, mosaic, chain_text;
+    bool json = false;
+    LightDetectionOptions options;
+    FalseLightOptions false_light;
+};
 
 nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double load_ms)
 {
@@ -73,12 +40,8 @@ nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double loa
     for (const Light& l : est.lights)
         lights.push_back(lightJson(l));
     nlohmann::json rejected = nlohmann::json::array();
-    for (const RejectedLight& r : est.rejected) {
-        nlohmann::json j = lightJson(r.light);
-        j["reason"] = toString(r.reason);
-        j["detail"] = r.detail;
-        rejected.push_back(j);
-    }
+    for (const RejectedLight& r : est.rejected)
+        rejected.push_back(rejectedLightJson(r));
     return {
         {"image", {{"width", pano.width()}, {"height", pano.height()}, {"hdr", !pano.isLowDynamicRange()}}},
         {"lights", lights},
@@ -97,7 +60,6 @@ nlohmann::json toJson(const Panorama& pano, const LightEstimate& est, double loa
         {"timing_ms", {{"total", est.time_ms}, {"load", load_ms}}},
     };
 }
-
 void printTable(const Panorama& pano, const LightEstimate& est, double load_ms)
 {
     std::printf("%s: %dx%d %s, %zu light(s), detection %.2f ms (load %.0f ms)\n", pano.source.c_str(),
@@ -132,145 +94,130 @@ void printTable(const Panorama& pano, const LightEstimate& est, double load_ms)
                     toString(r.reason), r.detail.c_str());
 }
 
-// "0:a.exr,45:b.exr,…" → captures. Throws lumis::Error naming the item that is wrong.
+// "0:a.exr,45:b.exr,…" → captures. Every item is checked before any file is read: one that is
+// not ANGLE:FILE is a UsageError naming it.
 std::vector<PolarizedCapture> readPolarizedCaptures(const std::string& list)
 {
-    std::vector<PolarizedCapture> captures;
+    std::vector<std::pair<double, std::string>> items;
     std::stringstream in(list);
     std::string item;
     while (std::getline(in, item, ',')) {
         const auto colon = item.find(':');
         double angle = 0.0;
         if (colon == std::string::npos || !parseNumber(item.substr(0, colon), angle) || colon + 1 >= item.size())
-            throw Error("--pol: '" + item + "' is not ANGLE:FILE (e.g. 45:b.exr)");
+            throw UsageError("--pol: '" + item + "' is not ANGLE:FILE (e.g. 45:b.exr)");
+        items.emplace_back(angle, item.substr(colon + 1));
+    }
+    std::vector<PolarizedCapture> captures;
+    for (const auto& [angle, file] : items) {
         PolarizedCapture c;
         c.analyser_deg = angle;
-        c.image = loadPanorama(item.substr(colon + 1));
+        c.image = loadPanorama(file);
         captures.push_back(std::move(c));
     }
     return captures;
 }
 
+// A mosaic sensor image, read as every image is (readLinearImage: HDR as stored, 8/16-bit
+// decoded from sRGB) and clipped at 1 unless HDR, as loadPanorama does.
 std::vector<PolarizedCapture> readMosaic(const std::string& path)
 {
-    cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (raw.empty())
-        throw Error(path + ": cannot read the mosaic image");
-    if (raw.depth() == CV_32F || raw.depth() == CV_16U) {
-        raw = readLinearImage(path).rgb; // HDR, or 16-bit decoded to linear
-        return demosaicToCaptures(raw, DemosaicMode::HalfResolution, path);
-    }
-    if (raw.channels() == 3)
-        cv::cvtColor(raw, raw, cv::COLOR_BGR2RGB);
-    else if (raw.channels() == 4)
-        cv::cvtColor(raw, raw, cv::COLOR_BGRA2RGB);
-    return demosaicToCaptures(raw, DemosaicMode::HalfResolution, path, 1.0f);
+    const LinearImage image = readLinearImage(path);
+    return demosaicToCaptures(image.rgb, DemosaicMode::HalfResolution, path,
+                              image.high_dynamic_range ? std::numeric_limits<float>::infinity() : 1.0f);
 }
 
-} // namespace
-
-int lightsCommand(std::span<char* const> args)
+// The SDK checks the detection options; on the command line a bad one is a usage error.
+template <typename Options>
+void validateAsUsage(const Options& options)
 {
-    std::string path, pol, mosaic, chain_text;
-    bool json = false;
-    LightDetectionOptions options;
-    FalseLightOptions false_light;
-    for (std::size_t k = 0; k < args.size(); ++k) {
-        const std::string a = args[k];
-        auto value = [&](double& out) {
-            if (k + 1 >= args.size())
-                return false;
-            return parseNumber(args[++k], out);
-        };
-        double number = 0.0;
-        if (a == "--help" || a == "-h") {
-            std::fputs(kLightsUsage, stdout);
-            return 0;
-        } else if (a == "--json") {
-            json = true;
-        } else if (a == "--mode") {
-            const std::string m = k + 1 < args.size() ? args[++k] : "";
-            if (m == "sphere")
-                options.mode = LightDetectionMode::Sphere;
-            else if (m == "thesis")
-                options.mode = LightDetectionMode::Thesis;
-            else
-                return usage("--mode must be 'sphere' or 'thesis', got '" + m + "'");
-        } else if (a == "--max-res") {
-            if (!value(number) || number < 0 || number != static_cast<int>(number))
-                return usage("--max-res needs a whole number of pixels (0 = full resolution)");
-            options.working_width = static_cast<int>(number);
-        } else if (a == "--min-power") {
-            if (!value(number))
-                return usage("--min-power needs a number");
-            options.min_power_fraction = number;
-        } else if (a == "--merge-angle") {
-            if (!value(number))
-                return usage("--merge-angle needs a number of degrees");
-            options.merge_angle_deg = number;
-        } else if (a == "--max-lights") {
-            if (!value(number) || number < 0 || number != static_cast<int>(number))
-                return usage("--max-lights needs a whole number");
-            options.max_lights = static_cast<int>(number);
-        } else if (a == "--pol" || a == "--mosaic" || a == "--filter-chain") {
-            if (k + 1 >= args.size())
-                return usage(a + " needs a value");
-            (a == "--pol" ? pol : a == "--mosaic" ? mosaic : chain_text) = args[++k];
-        } else if (a == "--min-dolp") {
-            if (!value(number))
-                return usage("--min-dolp needs a number");
-            false_light.min_dolp = number;
-        } else if (a == "--reject-uncertain") {
-            false_light.reject_uncertain = true;
-        } else if (!a.empty() && a[0] == '-') {
-            return usage("unknown option '" + a + "'");
-        } else if (path.empty()) {
-            path = a;
-        } else {
-            return usage("only one panorama, got '" + path + "' and '" + a + "'");
-        }
+    try {
+        validate(options);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
     }
-    const bool polarized = !pol.empty() || !mosaic.empty();
-    if (!pol.empty() && !mosaic.empty())
-        return usage("give --pol or --mosaic, not both");
-    if (polarized && !path.empty())
-        return usage("with --pol or --mosaic the panorama is their S0: do not also give '" + path + "'");
-    if (polarized && !chain_text.empty())
-        return usage("--filter-chain describes a single panorama shot through films, not polarized captures");
-    if (!polarized && path.empty())
-        return usage("missing the panorama file");
-    validate(options);
-    validate(false_light);
+}
+
+int runLights(const LightsArguments& a)
+{
+    const bool polarized = !a.pol.empty() || !a.mosaic.empty();
+    if (!a.pol.empty() && !a.mosaic.empty())
+        throw UsageError("give --pol or --mosaic, not both");
+    if (polarized && !a.path.empty())
+        throw UsageError("with --pol or --mosaic the panorama is their S0: do not also give '" + a.path + "'");
+    if (polarized && !a.chain_text.empty())
+        throw UsageError("--filter-chain describes a single panorama shot through films, not polarized captures");
+    if (!polarized && a.path.empty())
+        throw UsageError("missing the panorama file");
+    validateAsUsage(a.options);
+    validateAsUsage(a.false_light);
 
     const auto start = std::chrono::steady_clock::now();
     Panorama pano;
     StokesImage stokes;
     if (polarized) {
-        stokes = computeStokes(!pol.empty() ? readPolarizedCaptures(pol) : readMosaic(mosaic));
-        pano = stokes.intensity(!pol.empty() ? "S0 of " + pol : "S0 of " + mosaic);
+        stokes = computeStokes(!a.pol.empty() ? readPolarizedCaptures(a.pol) : readMosaic(a.mosaic));
+        pano = stokes.intensity(!a.pol.empty() ? "S0 of " + a.pol : "S0 of " + a.mosaic);
     } else {
-        pano = loadPanorama(path);
+        pano = loadPanorama(a.path);
     }
-    const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double load_ms = msSince(start);
     LightEstimate est;
-    if (!chain_text.empty()) {
-        const FilterChain chain = parseFilterChain(chain_text);
-        const FilterChainDetection d = adaptToFilterChain(options, chain, pano.clip_level);
-        if (!json)
+    if (!a.chain_text.empty()) {
+        const FilterChain chain = parseFilterChain(a.chain_text);
+        const FilterChainDetection d = adaptToFilterChain(a.options, chain, pano.clip_level);
+        if (!a.json)
             std::printf("through films at %s: unpolarized transmission %.4g, polarized %.4g … %.4g; static threshold %s\n",
-                        chain_text.c_str(), d.transmission, chain.transmissionRange().min, d.max_transmission,
+                        a.chain_text.c_str(), d.transmission, chain.transmissionRange().min, d.max_transmission,
                         d.static_threshold > 0.0 ? std::to_string(d.static_threshold).c_str() : "none (HDR)");
-        est = detectThroughFilterChain(pano, chain, options);
+        est = detectThroughFilterChain(pano, chain, a.options);
     } else {
-        est = detectIncidentLights(pano, options);
+        est = detectIncidentLights(pano, a.options);
     }
     if (polarized)
-        rejectFalseLights(est, stokes, false_light);
-    if (json)
+        rejectFalseLights(est, stokes, a.false_light);
+    if (a.json)
         std::cout << dumpFiniteJson(toJson(pano, est, load_ms), 2, "lumis lights --json") << '\n';
     else
         printTable(pano, est, load_ms);
     return 0;
+}
+
+} // namespace
+
+RunCommand declareLights(CommandOptions& o)
+{
+    auto a = std::make_shared<LightsArguments>();
+    LightDetectionOptions& options = a->options;
+    o.positional("PANO", a->path, "the equirectangular panorama (2:1; EXR, HDR, PNG, JPEG)", Given::Optional);
+    o.value("--mode", "sphere|thesis", "detection pipeline (default sphere)", [&options](const std::string& text) -> std::string {
+        if (text == "sphere")
+            options.mode = LightDetectionMode::Sphere;
+        else if (text == "thesis")
+            options.mode = LightDetectionMode::Thesis;
+        else
+            return "must be 'sphere' or 'thesis'";
+        return {};
+    });
+    o.value("--max-res", "W", "working resolution: detect regions at most W pixels wide (default 1024, 0 = full)",
+            readWhole(options.working_width, 0, std::numeric_limits<int>::max(), "needs a whole number of pixels (0 = full resolution)"));
+    o.value("--min-power", "F", "drop lights below this fraction of the map's irradiance (default 0.005)",
+            readNumber(options.min_power_fraction));
+    o.value("--merge-angle", "DEG", "lights closer than this become one (default 1)", readNumber(options.merge_angle_deg));
+    o.value("--max-lights", "N", "keep at most N lights (default 16)",
+            readWhole(options.max_lights, 0, std::numeric_limits<int>::max(), "needs a whole number"));
+    o.flag("--json", a->json, "print JSON instead of a table");
+    o.group("polarization (docs/polarization.md)");
+    o.text("--pol", a->pol, "A:FILE,B:FILE,...",
+           "captures through a polarizer at A, B, … degrees (3 or more; e.g.\n"
+           "0:a.exr,45:b.exr,90:c.exr,135:d.exr): lights are found in their S0\n"
+           "and clear reflections are rejected; PANO is then not given");
+    o.text("--mosaic", a->mosaic, "FILE", "a polarization-mosaic sensor image (2x2: 90 45 / 135 0), instead of --pol");
+    o.text("--filter-chain", a->chain_text, "A,B,...", "PANO was shot through polarizing films at these angles (e.g. 0,45,90)");
+    o.value("--min-dolp", "X", "never call a region polarized below this DoLP (default 0.05)", readNumber(a->false_light.min_dolp));
+    o.flag("--reject-uncertain", a->false_light.reject_uncertain,
+           "also reject lights whose polarization could not be judged (saturated)");
+    return [a] { return runLights(*a); };
 }
 
 } // namespace lumis::cli

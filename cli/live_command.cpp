@@ -1,9 +1,10 @@
 // `lumis live`: the live pipeline on cameras or recordings (docs/live.md). One JSON line per
 // frame on stdout (lights with stable ids, pose, the time of every stage that ran); --stats
 // prints the stage table to stderr at the end, so stdout stays parseable.
-#include "cli_args.hpp"
 #include "command.hpp"
+#include "elapsed.hpp"
 #include "json_output.hpp"
+#include "light_json.hpp"
 #include "outputs.hpp"
 #include "sh_json.hpp"
 #include <lumis/core/capture/frame_source.hpp>
@@ -29,44 +30,15 @@
 namespace lumis::cli {
 namespace {
 
-constexpr const char* kLiveUsage =
-    "usage: lumis live (--pano-device DEV | --pano-video FILE) [options]\n"
-    "  --pano-device DEV     360° camera (V4L2, e.g. /dev/video0)\n"
-    "  --pano-video FILE     360° recording: a video, an image sequence (dir or pattern with %d) or an image\n"
-    "  --dual-fisheye CALIB  the 360° stream is two fisheye images: stitch with this calibration (YAML/JSON)\n"
-    "  --ar-device DEV | --ar-video FILE   the AR camera\n"
-    "  --intrinsics FILE     the AR camera's OpenCV calibration (needed for its pose)\n"
-    "  --marker-length M     printed ArUco marker side in metres (default 0.15); --marker-id N (default any)\n"
-    "  --scene SCENE.json    the AR scene: its materials decide what is computed (scene layer)\n"
-    "  --uses LIST           without a scene: what to compute, from lights,ambient_sh,environment,\n"
-    "                        glossy_environment,pose or 'all' (default lights,ambient_sh)\n"
-    "  --every STAGE=N       run a stage every N frames (e.g. --every cube_map=4; repeatable)\n"
-    "  --change-threshold MEAN,PEAK  keep lights/SH/cube while the 360° frame changed by less\n"
-    "                        (default 0.01,0.25; 0,0 = always recompute)\n"
-    "  --no-filter           report raw detections (no ids, smoothing or hysteresis)\n"
-    "  --frames N            stop after N frames (default: until the stream ends)\n"
-    "  --size WxH            device capture size; --rate HZ device rate\n"
-    "  --render-out DIR      with --scene: write each frame's composite as DIR/frame_NNNNN.png\n"
-    "                        (each replaced atomically; never over an input)\n"
-    "  --render-size WxH     composite size (default: the scene camera's), each side 16 to 8192, at most 32 Mpx\n"
-    "  --stats               print the stage table (runs, skips, mean, p95) to stderr at the end\n"
-    "  --quiet               no per-frame JSON lines\n";
-
-int usage(const std::string& message) { return usageError("live", message, kLiveUsage); }
-
-// Capture and composite sizes; the composite limit is the scene layer's camera limit.
-constexpr int kMaxLiveSide = 8192;
-constexpr long long kMaxLivePixels = 32ll << 20;
-#ifdef LUMIS_HAVE_SCENE
-static_assert(kMaxLiveSide == kMaxArCameraSide && kMaxLivePixels == kMaxArCameraPixels, "keep --render-size at the scene's camera limit");
-#endif
-
-bool parseSize(const std::string& v, int& w, int& h)
-{
-    const auto x = v.find('x');
-    return x != std::string::npos && parseWholeNumber(v.substr(0, x), w) && parseWholeNumber(v.substr(x + 1), h) && w >= 16 &&
-           h >= 16 && w <= kMaxLiveSide && h <= kMaxLiveSide && static_cast<long long>(w) * h <= kMaxLivePixels;
-}
+struct LiveArguments {
+    std::string pano_device, pano_video, ar_device, ar_video, calibration, intrinsics, scene_path, render_out;
+    bool stats = false, quiet = false, no_filter = false, uses_given = false;
+    int frames = 0; // 0: until the streams end
+    int render_width = 0, render_height = 0;
+    SourceOptions device_options;
+    FramePipelineOptions options;
+    PipelineDemand uses;
+};
 
 // The folder an image-sequence location reads from (a folder, or a pattern's folder), else "".
 std::string sequenceFolder(const std::string& location)
@@ -130,17 +102,8 @@ const char* stateName(TrackingState s)
 nlohmann::json frameJson(const FrameOutputs& out)
 {
     nlohmann::json lights = nlohmann::json::array();
-    for (std::size_t k = 0; k < out.estimate.lights.size(); ++k) {
-        const Light& l = out.estimate.lights[k];
-        lights.push_back({{"id", l.id},
-                          {"direction", {l.direction.x, l.direction.y, l.direction.z}},
-                          {"azimuth_deg", l.azimuth_deg},
-                          {"elevation_deg", l.elevation_deg},
-                          {"color", {l.color.r, l.color.g, l.color.b}},
-                          {"irradiance", l.irradiance},
-                          {"angular_radius_deg", l.angular_radius_deg},
-                          {"shadow_softness", l.shadow_softness}});
-    }
+    for (const Light& l : out.estimate.lights)
+        lights.push_back(lightJson(l));
     nlohmann::json timings = nlohmann::json::object();
     for (std::size_t s = 0; s < kStageCount; ++s)
         if (out.stage_ms[s] >= 0.0)
@@ -202,104 +165,27 @@ struct Stream {
     }
 };
 
-} // namespace
-
-int liveCommand(std::span<char* const> args)
+int runLive(const LiveArguments& a)
 {
-    std::string pano_location, ar_location, calibration, intrinsics, scene_path, render_out;
-    bool pano_is_device = false, ar_is_device = false, stats = false, quiet = false, uses_given = false;
-    long long max_frames = -1;
-    int render_w = 0, render_h = 0;
-    SourceOptions device_options;
-    FramePipelineOptions options;
-    PipelineDemand uses;
-    for (std::size_t k = 0; k < args.size(); ++k) {
-        const std::string a = args[k];
-        const auto value = [&](std::string& v) {
-            if (k + 1 >= args.size())
-                return false;
-            v = args[++k];
-            return true;
-        };
-        std::string v;
-        if (a == "--help" || a == "-h") {
-            std::fputs(kLiveUsage, stdout);
-            return 0;
-        } else if (a == "--pano-device" || a == "--pano-video") {
-            if (!value(pano_location))
-                return usage(a + " needs a value");
-            pano_is_device = a == "--pano-device";
-        } else if (a == "--ar-device" || a == "--ar-video") {
-            if (!value(ar_location))
-                return usage(a + " needs a value");
-            ar_is_device = a == "--ar-device";
-        } else if (a == "--dual-fisheye") {
-            if (!value(calibration))
-                return usage("--dual-fisheye needs a calibration file");
-        } else if (a == "--intrinsics") {
-            if (!value(intrinsics))
-                return usage("--intrinsics needs a calibration file");
-        } else if (a == "--marker-length") {
-            if (!value(v) || !parseNumber(v, options.marker.marker_length_m) || !(options.marker.marker_length_m > 0.0))
-                return usage("--marker-length needs a positive length in metres");
-        } else if (a == "--marker-id") {
-            if (!value(v) || !parseWholeNumber(v, options.marker.marker_id))
-                return usage("--marker-id needs a marker number");
-        } else if (a == "--scene") {
-            if (!value(scene_path))
-                return usage("--scene needs a scene file");
-        } else if (a == "--uses") {
-            if (!value(v) || !parseUses(v, uses))
-                return usage("--uses needs a list of lights, ambient_sh, environment, glossy_environment, pose or all");
-            uses_given = true;
-        } else if (a == "--every") {
-            Stage stage{};
-            int n = 0;
-            const auto eq = value(v) ? v.find('=') : std::string::npos;
-            if (eq == std::string::npos || !stageFromName(v.substr(0, eq), stage) || !parseWholeNumber(v.substr(eq + 1), n) || n < 1)
-                return usage("--every needs STAGE=N with a stage name from the table and N ≥ 1, got '" + v + "'");
-            options.interval[static_cast<std::size_t>(stage)] = n;
-        } else if (a == "--change-threshold") {
-            const auto comma = value(v) ? v.find(',') : std::string::npos;
-            if (comma == std::string::npos || !parseNumber(v.substr(0, comma), options.change_mean_threshold) ||
-                !parseNumber(v.substr(comma + 1), options.change_peak_threshold) || options.change_mean_threshold < 0.0 ||
-                options.change_peak_threshold < 0.0)
-                return usage("--change-threshold needs MEAN,PEAK (numbers ≥ 0), got '" + v + "'");
-        } else if (a == "--no-filter") {
-            options.filter_lights = false;
-        } else if (a == "--frames") {
-            int n = 0;
-            if (!value(v) || !parseWholeNumber(v, n) || n < 1)
-                return usage("--frames needs a count ≥ 1");
-            max_frames = n;
-        } else if (a == "--size") {
-            if (!value(v) || !parseSize(v, device_options.width, device_options.height))
-                return usage("--size needs WxH, each side 16 to " + std::to_string(kMaxLiveSide) + " and at most " +
-                             std::to_string(kMaxLivePixels) + " pixels");
-        } else if (a == "--rate") {
-            if (!value(v) || !parseNumber(v, device_options.rate_hz) || !(device_options.rate_hz > 0.0))
-                return usage("--rate needs a positive frame rate");
-        } else if (a == "--render-out") {
-            if (!value(render_out))
-                return usage("--render-out needs a folder");
-        } else if (a == "--render-size") {
-            if (!value(v) || !parseSize(v, render_w, render_h))
-                return usage("--render-size needs WxH, each side 16 to " + std::to_string(kMaxLiveSide) + " and at most " +
-                             std::to_string(kMaxLivePixels) + " pixels");
-        } else if (a == "--stats") {
-            stats = true;
-        } else if (a == "--quiet") {
-            quiet = true;
-        } else {
-            return usage("unknown option '" + a + "'");
-        }
-    }
+    if (!a.pano_device.empty() && !a.pano_video.empty())
+        throw UsageError("give --pano-device or --pano-video, not both");
+    if (!a.ar_device.empty() && !a.ar_video.empty())
+        throw UsageError("give --ar-device or --ar-video, not both");
+    const bool pano_is_device = !a.pano_device.empty(), ar_is_device = !a.ar_device.empty();
+    const std::string pano_location = pano_is_device ? a.pano_device : a.pano_video;
+    const std::string ar_location = ar_is_device ? a.ar_device : a.ar_video;
+    const std::string& calibration = a.calibration;
+    const std::string& intrinsics = a.intrinsics;
+    const std::string& scene_path = a.scene_path;
+    const std::string& render_out = a.render_out;
+    FramePipelineOptions options = a.options;
+    options.filter_lights = !a.no_filter;
     if (pano_location.empty() && ar_location.empty())
-        return usage("give a 360° stream (--pano-device or --pano-video)");
-    if (!scene_path.empty() && uses_given)
-        return usage("--scene and --uses both say what to compute: give one");
+        throw UsageError("give a 360° stream (--pano-device or --pano-video)");
+    if (!scene_path.empty() && a.uses_given)
+        throw UsageError("--scene and --uses both say what to compute: give one");
     if (!render_out.empty() && scene_path.empty())
-        return usage("--render-out needs --scene");
+        throw UsageError("--render-out needs --scene");
 
     if (!calibration.empty())
         options.dual_fisheye = readDualFisheyeCalibration(calibration);
@@ -319,22 +205,22 @@ int liveCommand(std::span<char* const> args)
         const ArScene description = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
         scene_frame = description.frame;
         scene_panorama = description.panorama;
-        scene = std::make_unique<LiveArScene>(description, render_w, render_h);
+        scene = std::make_unique<LiveArScene>(description, a.render_width, a.render_height);
         demand = scene->demand(tracked);
         if (ar_location.empty())
             still_ar_frame = readLinearImage(description.frame).rgb;
 #else
         throw Error("--scene needs lumis built with its scene layer (LUMIS_BUILD_SCENE=ON)");
 #endif
-    } else if (uses_given) {
-        demand = uses;
+    } else if (a.uses_given) {
+        demand = a.uses;
     } else {
         demand.lights = demand.ambient_sh = true;
     }
     if (demand.camera_pose && ar_location.empty())
-        return usage("computing the camera pose needs --ar-device or --ar-video");
+        throw UsageError("computing the camera pose needs --ar-device or --ar-video");
     if (demand.camera_pose && !options.ar_intrinsics)
-        return usage("computing the camera pose needs --intrinsics");
+        throw UsageError("computing the camera pose needs --intrinsics");
     // What --render-out writes is checked before the first frame: a folder that can hold the
     // frames, and one that is not where an input image sequence is read from.
     OutputPlan inputs;
@@ -363,8 +249,8 @@ int liveCommand(std::span<char* const> args)
         if (location.empty())
             return nullptr;
         if (device)
-            return std::make_unique<V4l2Source>(location, device_options);
-        return openFrameSource(location, device_options);
+            return std::make_unique<V4l2Source>(location, a.device_options);
+        return openFrameSource(location, a.device_options);
     };
     pano.source = open(pano_location, pano_is_device);
     ar.source = open(ar_location, ar_is_device);
@@ -375,7 +261,7 @@ int liveCommand(std::span<char* const> args)
 
     const auto start = std::chrono::steady_clock::now();
     long long frames = 0;
-    while (max_frames < 0 || frames < max_frames) {
+    while (a.frames == 0 || frames < a.frames) {
         const bool have_pano = pano.next("360° camera");
         const bool have_ar = ar.next("AR camera");
         if (!have_pano && !have_ar) {
@@ -384,7 +270,7 @@ int liveCommand(std::span<char* const> args)
             continue; // a live device timed out or is reconnecting: try again
         }
         const FrameOutputs& out = pipeline.process(have_pano ? &pano.frame : nullptr, have_ar ? &ar.frame : nullptr, demand);
-        if (!quiet)
+        if (!a.quiet)
             std::printf("%s\n", dumpFiniteJson(frameJson(out), -1, "lumis live frame " + std::to_string(out.frame_index)).c_str());
 #ifdef LUMIS_HAVE_SCENE
         if (scene) {
@@ -406,11 +292,80 @@ int liveCommand(std::span<char* const> args)
 #endif
         ++frames;
     }
-    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double wall_ms = msSince(start);
     std::fflush(stdout);
-    if (stats)
+    if (a.stats)
         printStageTable(pipeline, wall_ms);
     return 0;
+}
+
+} // namespace
+
+RunCommand declareLive(CommandOptions& o)
+{
+    auto a = std::make_shared<LiveArguments>();
+    FramePipelineOptions& options = a->options;
+    o.group("streams (a 360° one is needed)");
+    o.text("--pano-device", a->pano_device, "DEV", "360° camera (V4L2, e.g. /dev/video0)");
+    o.text("--pano-video", a->pano_video, "FILE",
+           "360° recording: a video, an image sequence (dir or pattern with %d)\nor an image");
+    o.text("--dual-fisheye", a->calibration, "CALIB", "the 360° stream is two fisheye images: stitch with this calibration (YAML/JSON)");
+    o.text("--ar-device", a->ar_device, "DEV", "the AR camera (V4L2)");
+    o.text("--ar-video", a->ar_video, "FILE", "the AR camera's recording");
+    o.text("--intrinsics", a->intrinsics, "FILE", "the AR camera's OpenCV calibration (needed for its pose)");
+    o.value("--marker-length", "M", "printed ArUco marker side in metres (default 0.15)",
+            readPositive(options.marker.marker_length_m, "length in metres"));
+    o.value("--marker-id", "N", "the marker to track (default any)", readWhole(options.marker.marker_id, 0, 1000000000, "needs a marker number"));
+    o.value("--size", "WxH", "device capture size", readFrameSize(a->device_options.width, a->device_options.height));
+    o.value("--rate", "HZ", "device frame rate", readPositive(a->device_options.rate_hz, "frame rate"));
+    o.group("what is computed");
+    o.text("--scene", a->scene_path, "SCENE.json", "the AR scene: its materials decide what is computed (scene layer)");
+    o.value("--uses", "LIST",
+            "without a scene: what to compute, from lights,ambient_sh,environment,\nglossy_environment,pose or 'all' "
+            "(default lights,ambient_sh)",
+            [&args = *a](const std::string& text) -> std::string {
+                args.uses = {};
+                if (!parseUses(text, args.uses))
+                    return "needs a list of lights, ambient_sh, environment, glossy_environment, pose or all";
+                args.uses_given = true;
+                return {};
+            });
+    o.value("--every", "STAGE=N", "run a stage every N frames (e.g. --every cube_map=4; repeatable)",
+            [&options](const std::string& text) -> std::string {
+                Stage stage{};
+                int n = 0;
+                const auto eq = text.find('=');
+                if (eq == std::string::npos || !stageFromName(text.substr(0, eq), stage) || !parseWholeNumber(text.substr(eq + 1), n) || n < 1)
+                    return "needs STAGE=N with a stage name from the table and N ≥ 1";
+                options.interval[static_cast<std::size_t>(stage)] = n;
+                return {};
+            },
+            Given::Repeatable);
+    o.value("--change-threshold", "MEAN,PEAK",
+            "keep lights/SH/cube while the 360° frame changed by less\n(default 0.01,0.25; 0,0 = always recompute)",
+            [&options](const std::string& text) -> std::string {
+                const auto comma = text.find(',');
+                double mean = 0.0, peak = 0.0;
+                if (comma == std::string::npos || !parseNumber(text.substr(0, comma), mean) || !parseNumber(text.substr(comma + 1), peak) ||
+                    !(mean >= 0.0) || !(peak >= 0.0))
+                    return "needs MEAN,PEAK (numbers ≥ 0)";
+                options.change_mean_threshold = mean;
+                options.change_peak_threshold = peak;
+                return {};
+            });
+    o.flag("--no-filter", a->no_filter, "report raw detections (no ids, smoothing or hysteresis)");
+    o.value("--frames", "N", "stop after N frames (default: until the stream ends)", readWhole(a->frames, 1, 1000000000, "needs a count ≥ 1"));
+    o.group("output");
+    o.text("--render-out", a->render_out, "DIR",
+           "with --scene: write each frame's composite as DIR/frame_NNNNN.png\n(each replaced atomically; never over an input)");
+    o.value("--render-size", "WxH",
+            "composite size (default: the scene camera's), each side " + std::to_string(kMinFrameSide) + " to " +
+                std::to_string(kMaxFrameSide) + ", at most " + std::to_string(kMaxFramePixels >> 20) + " Mpx",
+            readFrameSize(a->render_width, a->render_height));
+    o.flag("--stats", a->stats, "print the stage table (runs, skips, mean, p95) to stderr at the end");
+    o.flag("--quiet", a->quiet, "no per-frame JSON lines");
+    o.notes("one JSON line per frame on stdout (docs/live.md); the lights in the schema of docs/lights.md");
+    return [a] { return runLive(*a); };
 }
 
 } // namespace lumis::cli

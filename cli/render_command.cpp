@@ -1,8 +1,8 @@
 // `lumis render SCENE.json --out frame.png [--size WxH]`: renders an AR scene offscreen (no
 // display) and writes the composite and, next to it, the light estimate it used (docs/rendering.md).
-#include "cli_args.hpp"
 #include "command.hpp"
 #include "json_output.hpp"
+#include "light_json.hpp"
 #include "outputs.hpp"
 #include "sh_json.hpp"
 
@@ -16,20 +16,19 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <array>
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 
 namespace lumis::cli {
 namespace {
 
-constexpr const char* kRenderUsage =
-    "usage: lumis render SCENE.json --out FRAME.png [--size WxH]\n"
-    "  --out FILE    the AR frame (.png sRGB, or .exr linear); FILE's name with .json gets the light estimate\n"
-    "  --size WxH    render at this size (default: the scene camera's); each side 16 to 8192, at most 32 Mpx\n"
-    "  materials are read from $LUMIS_MATERIALS, or the SDK's materials/ folder\n"
-    "  both files replace their old versions together, and never an input (exit 2 if they would)\n";
+struct RenderArguments {
+    std::string scene_path, out;
+    int width = 0, height = 0; // 0: the scene camera's
+};
 
 constexpr std::array<std::string_view, 4> kImageExtensions = {".png", ".exr", ".jpg", ".hdr"};
 // Entries of the material folder compared against the outputs (a folder that large is not a
@@ -53,45 +52,10 @@ void addSceneInputs(OutputPlan& plan, const ArScene& scene)
             plan.addInput(it->path().string(), "the material file");
 }
 
-} // namespace
-
-int renderCommand(std::span<char* const> args)
+int runRender(const RenderArguments& a)
 {
-    std::string scene_path, out;
-    int width = 0, height = 0;
-    for (std::size_t k = 0; k < args.size(); ++k) {
-        const std::string a = args[k];
-        if (a == "--help" || a == "-h") {
-            std::fputs(kRenderUsage, stdout);
-            return 0;
-        } else if (a == "--out") {
-            if (k + 1 >= args.size())
-                return usageError("render", "--out needs a file", kRenderUsage);
-            out = args[++k];
-        } else if (a == "--size") {
-            const std::string v = k + 1 < args.size() ? args[++k] : "";
-            const auto x = v.find('x');
-            // The scene layer's camera limits (ar_scene.hpp): a larger frame would take gigabytes.
-            if (x == std::string::npos || !parseWholeNumber(v.substr(0, x), width) || !parseWholeNumber(v.substr(x + 1), height) ||
-                width < 16 || height < 16 || width > kMaxArCameraSide || height > kMaxArCameraSide ||
-                static_cast<long long>(width) * height > kMaxArCameraPixels)
-                return usageError("render",
-                                  "--size needs WxH, each side 16 to " + std::to_string(kMaxArCameraSide) + " and at most " +
-                                      std::to_string(kMaxArCameraPixels) + " pixels, got '" + v + "'",
-                                  kRenderUsage);
-        } else if (!a.empty() && a[0] == '-') {
-            return usageError("render", "unknown option '" + a + "'", kRenderUsage);
-        } else if (scene_path.empty()) {
-            scene_path = a;
-        } else {
-            return usageError("render", "only one scene file, got '" + scene_path + "' and '" + a + "'", kRenderUsage);
-        }
-    }
-    if (scene_path.empty())
-        return usageError("render", "missing the scene file", kRenderUsage);
-    if (out.empty())
-        return usageError("render", "missing --out", kRenderUsage);
-
+    const std::string& scene_path = a.scene_path;
+    const std::string& out = a.out;
     // The outputs are checked before any work: a run that cannot write them stops here.
     const std::string estimate_file = std::filesystem::path(out).replace_extension(".json").string();
     checkOutputFile(out, kImageExtensions, "the AR frame");
@@ -113,15 +77,11 @@ int renderCommand(std::span<char* const> args)
     plan.addOutput(estimate_file, "the light estimate");
     plan.checkCollisions();
 
-    const ArRenderResult result = renderArScene(scene, width, height);
+    const ArRenderResult result = renderArScene(scene, a.width, a.height);
 
     nlohmann::json lights = nlohmann::json::array();
     for (const Light& l : result.estimate.lights)
-        lights.push_back({{"direction", {l.direction.x, l.direction.y, l.direction.z}},
-                          {"color", {l.color.r, l.color.g, l.color.b}},
-                          {"irradiance_rgb", {l.irradiance_rgb.r, l.irradiance_rgb.g, l.irradiance_rgb.b}},
-                          {"angular_radius_deg", l.angular_radius_deg},
-                          {"shadow_softness", l.shadow_softness}});
+        lights.push_back(lightJson(l));
     const ArRenderTiming& t = result.timing;
     const nlohmann::json report = {
         {"scene", scene_path},
@@ -140,6 +100,23 @@ int renderCommand(std::span<char* const> args)
                 out.c_str(), result.composite.cols, result.composite.rows, result.estimate.lights.size(), t.estimate_ms,
                 t.environment_ms, t.draw_ms, t.composite_ms, estimate_file.c_str());
     return 0;
+}
+
+} // namespace
+
+RunCommand declareRender(CommandOptions& o)
+{
+    auto a = std::make_shared<RenderArguments>();
+    o.positional("SCENE.json", a->scene_path, "the AR scene file (docs/rendering.md)");
+    o.text("--out", a->out, "FILE", "the AR frame (.png sRGB, or .exr linear); FILE's name with .json gets the light estimate",
+           Given::Required);
+    o.value("--size", "WxH",
+            "render at this size (default: the scene camera's); each side " + std::to_string(kMinFrameSide) + " to " +
+                std::to_string(kMaxFrameSide) + ", at most " + std::to_string(kMaxFramePixels >> 20) + " Mpx",
+            readFrameSize(a->width, a->height));
+    o.notes("materials are read from $LUMIS_MATERIALS, or the SDK's materials/ folder\n"
+            "both files replace their old versions together, and never an input (exit 2 if they would)");
+    return [a] { return runRender(*a); };
 }
 
 } // namespace lumis::cli

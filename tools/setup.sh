@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config ccache
-  libopencv-dev libglm-dev nlohmann-json3-dev
+  libopencv-dev libglm-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   libopenscenegraph-dev openscenegraph libtinygltf-dev libstb-dev
   libegl-dev libgl1-mesa-dri libegl-mesa0

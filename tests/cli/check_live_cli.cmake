@@ -1,6 +1,7 @@
 # `lumis live` end to end: recordings with ground truth (live_fixture make), then the live
 # pipeline on them as a user runs it, checked against the truth (live_fixture check).
 # Invoked by CTest with -DLUMIS=<binary> -DFIXTURE=<live_fixture> -DOUT=<scratch dir>.
+include(${CMAKE_CURRENT_LIST_DIR}/check_light_json_cli.cmake)
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 execute_process(COMMAND ${FIXTURE} make ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -41,6 +42,25 @@ endif()
 # drop_frames = 10 frames.
 run_live(filtered --pano-video ${OUT}/pano.avi)
 check(filtered 1.0 10)
+# expect_frame_light(NAME IDS): the first light of run NAME has the one light schema
+# (docs/lights.md); IDS "tracked": its tracker id > 0, "untracked": 0 (--no-filter).
+function(expect_frame_light name ids)
+  file(STRINGS ${OUT}/${name}.jsonl lines LIMIT_COUNT 10)
+  foreach(line ${lines})
+    string(JSON n LENGTH "${line}" lights)
+    if(n GREATER 0)
+      expect_light_schema("${line}" "lumis live (${name})" lights 0)
+      string(JSON id GET "${line}" lights 0 id)
+      if((ids STREQUAL "tracked" AND NOT id GREATER 0) OR (ids STREQUAL "untracked" AND NOT id EQUAL 0))
+        message(FATAL_ERROR "lumis live (${name}): a light's id should be ${ids}, got ${id}:\n${line}")
+      endif()
+      return()
+    endif()
+  endforeach()
+  message(FATAL_ERROR "lumis live (${name}): no light in the first frames")
+endfunction()
+expect_frame_light(raw untracked)
+expect_frame_light(filtered tracked)
 # Everything a scene can use, with the AR camera tracked from its marker.
 run_live(everything --pano-video ${OUT}/pano.avi --ar-video ${OUT}/ar.avi --intrinsics ${OUT}/intrinsics.yml --uses all)
 check(everything 1.0 10 --expect-pose)

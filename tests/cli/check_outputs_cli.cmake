@@ -4,6 +4,7 @@
 # checked before any work (/dev/full, a missing folder, an unknown extension); progress shows on
 # a terminal only. Invoked by CTest with -DLUMIS=<binary> -DFIXTURE=<geometry_fixture>
 # -DDATA=<data dir> -DOUT=<scratch dir> [-DSCENE=<samples/ar_room/scene.json> when built with the scene layer].
+include(${CMAKE_CURRENT_LIST_DIR}/check_light_json_cli.cmake)
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 
@@ -195,6 +196,12 @@ if(SCENE)
   string(FIND "${estimate}" "null" null_at)
   if(NOT null_at LESS 0)
     message(FATAL_ERROR "the estimate JSON must never hold null where a number belongs:\n${estimate}")
+  endif()
+  # Its lights in the one schema of docs/lights.md, untracked (a still frame).
+  expect_light_schema("${estimate}" "lumis render's light estimate" lights 0)
+  string(JSON id GET "${estimate}" lights 0 id)
+  if(NOT id EQUAL 0)
+    message(FATAL_ERROR "a still frame's lights are not tracked (id 0), got ${id}:\n${estimate}")
   endif()
   snapshot(${OUT}/r before)
   expect_exit(1 ${OUT}/r/frame prlimit --fsize=256 ${LUMIS} render ${OUT}/d/scene_ldr.json --out ${OUT}/r/frame.png --size 128x72)
