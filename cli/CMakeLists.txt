@@ -5,8 +5,10 @@ add_executable(lumis main.cpp command_line.cpp command_table.cpp option_values.c
                lights_command.cpp cubemap_command.cpp sh_command.cpp live_command.cpp
                planes_command.cpp mesh_command.cpp compare_command.cpp)
 target_link_libraries(lumis PRIVATE lumis::core nlohmann_json::nlohmann_json CLI11::CLI11 lumis_warnings)
-# `lumis --version` and `lumis COMMAND --version` print the project's version.
-set_source_files_properties(command_line.cpp PROPERTIES COMPILE_DEFINITIONS "LUMIS_VERSION=\"${PROJECT_VERSION}\"")
+# `lumis --version` and `lumis COMMAND --version` print the project's version. CLI11 is all
+# inline: this file took 8.6 s to compile at -O3, 5.5 s at -O1 (parsing a command line is not hot).
+set_source_files_properties(command_line.cpp PROPERTIES COMPILE_DEFINITIONS "LUMIS_VERSION=\"${PROJECT_VERSION}\""
+                            COMPILE_OPTIONS "$<$<CONFIG:Release>:-O1>")
 if(LUMIS_BUILD_SCENE)
   target_sources(lumis PRIVATE render_command.cpp)
   target_link_libraries(lumis PRIVATE lumis::scene)
