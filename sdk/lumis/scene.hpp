@@ -12,7 +12,6 @@
 #include <lumis/scene/materials/material_definition.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
 #include <lumis/scene/nodes/environment_probe.hpp>
 #include <lumis/scene/nodes/horizontal_plane.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>

@@ -1,7 +1,7 @@
 // lumis::loadGltf on hand-written files with closed-form answers: node matrices, TRS and the Z-up
 // turn, computed normals and tangents, strided normalized accessors, and decoded textures.
 #include <lumis/scene/gltf/gltf_loader.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 #include "support/gltf_test_assets.hpp"
 #include "support/temp_dir.hpp"
 

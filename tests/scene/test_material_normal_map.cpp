@@ -9,7 +9,7 @@
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/materials/material_program.hpp>
-#include <lumis/scene/materials/texture_units.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/gltf_test_assets.hpp"

@@ -391,7 +391,7 @@ TEST(ShaderInterface, ProgramsBindTheHeaderAttributeLocations)
 // fails on a stale entry as on a new file).
 TEST(ShaderInterface, SdkSourcesNameShaderInputsThroughTheHeader)
 {
-    const std::set<std::string> not_yet_moved = {"gltf/gltf_loader.cpp"}; // u_base_color, u_metallic, u_roughness
+    const std::set<std::string> not_yet_moved = {};
     const std::filesystem::path scene = std::string(LUMIS_SOURCE_DIR) + "/sdk/lumis/scene";
     std::set<std::string> spelling;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(scene)) {

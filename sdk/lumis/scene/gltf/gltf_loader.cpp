@@ -393,9 +393,9 @@ osg::ref_ptr<osg::StateSet> Converter::materialStateSet(int index) {
 
     osg::ref_ptr<osg::StateSet> state = new osg::StateSet;
     state->setName(material.name);
-    state->addUniform(new osg::Uniform("u_base_color", base));
-    state->addUniform(new osg::Uniform("u_metallic", static_cast<float>(pbr.metallicFactor)));
-    state->addUniform(new osg::Uniform("u_roughness", static_cast<float>(pbr.roughnessFactor)));
+    state->addUniform(new osg::Uniform(kBaseColorUniform, base));
+    state->addUniform(new osg::Uniform(kMetallicUniform, static_cast<float>(pbr.metallicFactor)));
+    state->addUniform(new osg::Uniform(kRoughnessUniform, static_cast<float>(pbr.roughnessFactor)));
     osg::ref_ptr<osg::Material> fixed = new osg::Material;
     fixed->setDiffuse(osg::Material::FRONT_AND_BACK, base);
     fixed->setAmbient(osg::Material::FRONT_AND_BACK, base * 0.2f);
