@@ -316,7 +316,7 @@ RunCommand declareLive(CommandOptions& o)
     o.value("--marker-length", "M", "printed ArUco marker side in metres (default 0.15)",
             readPositive(options.marker.marker_length_m, "length in metres"));
     o.value("--marker-id", "N", "the marker to track (default any)", readWhole(options.marker.marker_id, 0, 1000000000, "needs a marker number"));
-    o.value("--size", "WxH", "device capture size", readFrameSize(a->device_options.width, a->device_options.height));
+    o.value("--size", "WxH", "device capture size; " + frameSizeLimit(), readFrameSize(a->device_options.width, a->device_options.height));
     o.value("--rate", "HZ", "device frame rate", readPositive(a->device_options.rate_hz, "frame rate"));
     o.group("what is computed");
     o.text("--scene", a->scene_path, "SCENE.json", "the AR scene: its materials decide what is computed (scene layer)");
@@ -359,8 +359,7 @@ RunCommand declareLive(CommandOptions& o)
     o.text("--render-out", a->render_out, "DIR",
            "with --scene: write each frame's composite as DIR/frame_NNNNN.png\n(each replaced atomically; never over an input)");
     o.value("--render-size", "WxH",
-            "composite size (default: the scene camera's), each side " + std::to_string(kMinFrameSide) + " to " +
-                std::to_string(kMaxFrameSide) + ", at most " + std::to_string(kMaxFramePixels >> 20) + " Mpx",
+            "composite size (default: the scene camera's); " + frameSizeLimit(),
             readFrameSize(a->render_width, a->render_height));
     o.flag("--stats", a->stats, "print the stage table (runs, skips, mean, p95) to stderr at the end");
     o.flag("--quiet", a->quiet, "no per-frame JSON lines");

@@ -44,6 +44,12 @@ bool parseFrameSize(const std::string& text, int& width, int& height)
     return true;
 }
 
+std::string frameSizeLimit()
+{
+    return "each side " + std::to_string(kMinFrameSide) + " to " + std::to_string(kMaxFrameSide) + ", at most " +
+           std::to_string(kMaxFramePixels >> 20) + " Mpx";
+}
+
 ReadValue readNumber(double& value)
 {
     return [&value](const std::string& text) -> std::string {

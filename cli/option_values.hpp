@@ -22,6 +22,8 @@ bool parseNumber(const std::string& text, double& value);
 bool parseWholeNumber(const std::string& text, int& value);
 // "WxH" within the frame-size limit above.
 bool parseFrameSize(const std::string& text, int& width, int& height);
+// The limit in words, for --help: "each side 16 to 8192, at most 32 Mpx".
+std::string frameSizeLimit();
 
 // Any finite number.
 ReadValue readNumber(double& value);

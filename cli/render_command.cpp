@@ -111,8 +111,7 @@ RunCommand declareRender(CommandOptions& o)
     o.text("--out", a->out, "FILE", "the AR frame (.png sRGB, or .exr linear); FILE's name with .json gets the light estimate",
            Given::Required);
     o.value("--size", "WxH",
-            "render at this size (default: the scene camera's); each side " + std::to_string(kMinFrameSide) + " to " +
-                std::to_string(kMaxFrameSide) + ", at most " + std::to_string(kMaxFramePixels >> 20) + " Mpx",
+            "render at this size (default: the scene camera's); " + frameSizeLimit(),
             readFrameSize(a->width, a->height));
     o.notes("materials are read from $LUMIS_MATERIALS, or the SDK's materials/ folder\n"
             "both files replace their old versions together, and never an input (exit 2 if they would)");

@@ -99,6 +99,16 @@ if(NOT rc EQUAL 1 OR at LESS 0)
   message(FATAL_ERROR "lumis sh --json > /dev/full must fail naming standard output (rc ${rc}):\n${e}")
 endif()
 
+# --- frame sizes: live --size, live --render-size and render --size take the same sizes -------
+foreach(option --size --render-size)
+  expect_exit(2 "${option} needs WxH, each side 16 to 8192 and at most 33554432 pixels, got '8193x16'"
+              ${LUMIS} live --pano-video ${OUT}/missing.avi ${option} 8193x16)
+  expect_exit(2 "got '15x16'" ${LUMIS} live --pano-video ${OUT}/missing.avi ${option} 15x16)
+  expect_exit(2 "got '8192x8192'" ${LUMIS} live --pano-video ${OUT}/missing.avi ${option} 8192x8192)
+  # The largest sizes are accepted: the run gets as far as the missing video (exit 1).
+  expect_exit(1 "missing.avi" ${LUMIS} live --pano-video ${OUT}/missing.avi ${option} 8192x4096)
+endforeach()
+
 # --- mesh: checked before the work, atomic, never over its input ----------------------------
 execute_process(COMMAND ${FIXTURE} ${DATA} ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -184,7 +194,9 @@ if(SCENE)
   expect_exit(1 ".tga" ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/x.tga)
   expect_exit(1 "does not exist" ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/no_folder/x.png)
   expect_exit(2 "8192" ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/x.png --size 8193x16)
-  expect_exit(2 "pixels" ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/x.png --size 8192x8192)
+  expect_exit(2 "--size needs WxH, each side 16 to 8192 and at most 33554432 pixels, got '8192x8192'"
+              ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/x.png --size 8192x8192)
+  expect_exit(2 "got '15x16'" ${LUMIS} render ${OUT}/d/scene.json --out ${OUT}/x.png --size 15x16)
 
   # The frame and its estimate are written together; a failed write keeps the old pair.
   file(MAKE_DIRECTORY ${OUT}/r)
