@@ -1,4 +1,4 @@
-# The SDK layers; each is a target and only depends on the layers below it (see DESIGN.md).
+# The SDK layers; each is a target and only depends on the layers below it (see docs/design.md).
 add_subdirectory(lumis/core)
 option(LUMIS_BUILD_SCENE "Build the OpenSceneGraph scene layer (sdk/lumis/scene)" ON)
 if(LUMIS_BUILD_SCENE)

@@ -5,7 +5,7 @@ other READMEs): markdown links [text](path) and `code` spans that are repository
 A path with a folder (`data/models/sphere.glb`, `shading/forest.exr` in data/README.shared.md,
 `../x.md`) is checked relative to the document's folder and to the repository root; a built
 program's path (`bench/geometry_report`) passes when its source (`bench/geometry_report.cpp`)
-exists. A bare document name (`DESIGN.md`), and in data/README.shared.md any bare data file name
+exists. A bare document name (`design.md`), and in data/README.shared.md any bare data file name
 (`suzanne.glb`), must exist somewhere in the repository. Not checked: URLs, anchors (#...), fenced code blocks, and code
 spans that are not file names (commands, placeholders with <...> or *, options). In fenced
 blocks (commands) every input under data/ or samples/ must exist. And no table may be split by a

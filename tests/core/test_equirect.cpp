@@ -1,4 +1,4 @@
-// The equirectangular mapping (DESIGN.md, docs/conventions.md) against closed-form answers,
+// The equirectangular mapping (docs/design.md, docs/conventions.md) against closed-form answers,
 // pixel solid angles, the precomputed grid, and spherical caps against brute force.
 #include <lumis/core/sphere/equirect.hpp>
 #include <lumis/core/sphere/detail/equirect_grid.hpp>

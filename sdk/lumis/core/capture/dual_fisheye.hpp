@@ -6,7 +6,7 @@
 // Lens model: equidistant, r = f·θ with f = radius / (fov/2): a direction θ away from the optical
 // axis lands r pixels from the centre of the image circle; θ = fov/2 is the circle's edge.
 //
-// Frames (DESIGN.md): camera body = world, right-handed, Z up; lens 0 looks along +Y (the
+// Frames (docs/design.md): camera body = world, right-handed, Z up; lens 0 looks along +Y (the
 // panorama centre), lens 1 along −Y (the panorama seam). Pixel coordinates follow OpenCV: x to
 // the right, y down, (0, 0) the centre of the top-left pixel of the dual image.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The equirectangular mapping every part of lumis shares (DESIGN.md, docs/conventions.md):
+// The equirectangular mapping every part of lumis shares (docs/design.md, docs/conventions.md):
 //   u = (i + 0.5) / W left to right, v = (j + 0.5) / H top to bottom,
 //   elevation el = π (0.5 − v)  (v = 0 is the zenith, +Z),
 //   azimuth   az = 2π (u − 0.5) measured from +Y towards +X,
@@ -61,7 +61,7 @@ inline double degrees(double radians) { return radians * (180.0 / kPi); }
 inline double radians(double degrees) { return degrees * (kPi / 180.0); }
 
 // Exact solid angle of a pixel in row j: (2π/W)(sin el_top − sin el_bottom).
-// (DESIGN.md's (2π/W)(π/H) cos el is its midpoint form, larger by the factor
+// (docs/design.md's (2π/W)(π/H) cos el is its midpoint form, larger by the factor
 // (Δ/2)/sin(Δ/2) ≈ 1 + Δ²/24 with Δ = π/H: 1.6e-6 at H = 512, 3.9e-7 at H = 1024. This one
 // sums to exactly 4π.)
 inline double pixelSolidAngle(int j, int width, int height)
