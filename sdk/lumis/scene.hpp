@@ -5,6 +5,9 @@
 #include <lumis/core.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/composite/ar_compositor.hpp>
+#include <lumis/scene/document/commands.hpp>
+#include <lumis/scene/document/document_file.hpp>
+#include <lumis/scene/document/scene_document.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/gltf/gltf_mesh_writer.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
