@@ -18,6 +18,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -166,6 +167,7 @@ class Command;
 class DocumentEdit {
 public:
     const SceneDocument& document() const { return doc_; }
+    const Node& node(NodeId id) const; // throws lumis::Error when the document has no such node
 
     void setTransform(NodeId id, const Transform& transform);
     void setVisible(NodeId id, bool visible);
@@ -205,8 +207,9 @@ private:
 
 class SceneDocument {
 public:
-    // An empty document whose materials come from `library` (loaded from `materials_folder`,
-    // which the scene's "materials" setting replaces when it names one).
+    // An empty document whose materials come from `library`, loaded from `materials_folder` (the
+    // default folder: a "materials" setting replaces it). An empty library is loaded from the
+    // folder by the first SetSettings.
     explicit SceneDocument(MaterialLibrary library = {}, std::string materials_folder = {});
     SceneDocument(SceneDocument&&) noexcept;
     SceneDocument& operator=(SceneDocument&&) noexcept;
@@ -230,7 +233,8 @@ public:
     // An asset path of the document (model, script, frame, …) as a path to open.
     std::string resolvePath(const std::string& asset) const;
     const MaterialLibrary& materials() const { return materials_; }
-    const std::string& materialsFolder() const { return materials_folder_; } // the one in use
+    // The folder the library comes from: the scene's "materials" setting, else the default.
+    const std::string& materialsFolder() const;
     // Keys of the file's top level this version does not know, kept and written back.
     const UnknownKeys& unknownKeys() const { return unknown_keys_; }
 
@@ -258,18 +262,19 @@ private:
     void deliver();
 
     std::map<NodeId, Node> nodes_;
+    std::set<NodeId> retired_; // removed in this session: only undo may bring them back
     std::vector<NodeId> roots_;
     SceneSettings settings_;
     NodeId next_id_ = 1;
     std::string file_;
     MaterialLibrary materials_;
-    std::string default_materials_folder_, materials_folder_;
+    std::string default_materials_folder_;
+    std::string library_folder_; // the folder materials_ was loaded from ("" before any)
     UnknownKeys unknown_keys_;
     bool allow_outside_ = false;
     std::map<int, Listener> listeners_;
     int next_listener_ = 1;
     std::vector<Change> pending_;
-    int applying_ = 0;
 };
 
 } // namespace lumis

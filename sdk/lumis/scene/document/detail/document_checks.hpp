@@ -1,0 +1,37 @@
+#pragma once
+// The checks every change to a scene document passes, shared by the edit operations
+// (DocumentEdit) and the file loader. Each throws lumis::Error whose message starts with `where`
+// (e.g. "node 3 ('lamp') light.range" or "scene.json: $.nodes[2].light.range").
+#include <lumis/scene/document/scene_document.hpp>
+
+#include <functional>
+#include <string>
+
+namespace lumis::document_detail {
+
+// "node 3 ('lamp')", or "node 3" when it has no name: how errors name a node.
+std::string describe(const Node& node);
+
+void checkText(const std::string& text, const std::string& where);
+void checkFinite(double value, const std::string& where);
+// An asset path: not empty, and (unless allowed) neither absolute nor climbing out of the
+// scene's folder with "..".
+void checkAssetPath(const std::string& path, bool allow_outside, const std::string& where);
+
+void checkTransform(const Transform& transform, const std::string& where);
+void checkColour(const Colour& colour, const std::string& where);
+// The name in the library, the variant's switches among its defines (at most one of each
+// exclusive group), the parameters against its schema (resolveParameters).
+void checkMaterial(const MaterialComponent& material, const MaterialLibrary& library, const std::string& library_folder,
+                   const std::string& where);
+// A property name: a Lua identifier of at most 64 characters.
+void checkPropertyName(const std::string& name, const std::string& where);
+// `node_exists` answers for NodeRef values (kNoNode is always fine).
+void checkPropertyValue(const PropertyValue& value, const std::function<bool(NodeId)>& node_exists, const std::string& where);
+void checkScript(const ScriptComponent& script, bool allow_outside, const std::function<bool(NodeId)>& node_exists,
+                 const std::string& where);
+void checkLight(const VirtualLightComponent& light, const std::string& where);
+// Everything but the material library (setSettings checks that by loading it).
+void checkSettings(const SceneSettings& settings, bool allow_outside, const std::string& where);
+
+} // namespace lumis::document_detail

@@ -1,0 +1,121 @@
+#include <lumis/scene/document/scene_document.hpp>
+
+#include <lumis/scene/document/commands.hpp>
+
+#include <filesystem>
+
+namespace lumis {
+
+SceneDocument::SceneDocument(MaterialLibrary library, std::string materials_folder)
+    : materials_(std::move(library)), default_materials_folder_(std::move(materials_folder))
+{
+    if (!materials_.empty())
+        library_folder_ = default_materials_folder_;
+}
+
+SceneDocument::SceneDocument(SceneDocument&&) noexcept = default;
+SceneDocument& SceneDocument::operator=(SceneDocument&&) noexcept = default;
+SceneDocument::~SceneDocument() = default;
+
+const Node* SceneDocument::node(NodeId id) const
+{
+    const auto it = nodes_.find(id);
+    return it == nodes_.end() ? nullptr : &it->second;
+}
+
+const Node* SceneDocument::findByName(std::string_view name) const
+{
+    // Depth-first with an explicit stack, stopping at the first match.
+    std::vector<NodeId> stack(roots_.rbegin(), roots_.rend());
+    while (!stack.empty()) {
+        const Node& n = nodes_.at(stack.back());
+        stack.pop_back();
+        if (n.name == name)
+            return &n;
+        stack.insert(stack.end(), n.children.rbegin(), n.children.rend());
+    }
+    return nullptr;
+}
+
+void SceneDocument::forEachNode(const std::function<void(const Node&)>& visit) const
+{
+    std::vector<NodeId> stack(roots_.rbegin(), roots_.rend());
+    while (!stack.empty()) {
+        const Node& n = nodes_.at(stack.back());
+        stack.pop_back();
+        visit(n);
+        stack.insert(stack.end(), n.children.rbegin(), n.children.rend());
+    }
+}
+
+std::string SceneDocument::resolvePath(const std::string& asset) const
+{
+    const std::filesystem::path path = asset;
+    const std::filesystem::path folder = std::filesystem::path(file_).parent_path();
+    if (path.is_absolute() || folder.empty())
+        return asset;
+    return (folder / path).string();
+}
+
+const std::string& SceneDocument::materialsFolder() const
+{
+    return library_folder_.empty() ? default_materials_folder_ : library_folder_;
+}
+
+int SceneDocument::subscribe(Listener listener)
+{
+    const int handle = next_listener_++;
+    listeners_.emplace(handle, std::move(listener));
+    return handle;
+}
+
+void SceneDocument::unsubscribe(int handle) { listeners_.erase(handle); }
+
+void SceneDocument::apply(Command& command)
+{
+    DocumentEdit edit(*this);
+    try {
+        command.apply(edit);
+    } catch (...) {
+        deliver(); // what a command changed before it failed still reaches the views
+        throw;
+    }
+    deliver();
+}
+
+void SceneDocument::revert(Command& command)
+{
+    DocumentEdit edit(*this);
+    try {
+        command.undo(edit);
+    } catch (...) {
+        deliver();
+        throw;
+    }
+    deliver();
+}
+
+void SceneDocument::deliver()
+{
+    // Listeners may subscribe, unsubscribe or apply commands of their own: take this command's
+    // changes first and look each listener up again before calling it.
+    std::vector<Change> changes;
+    changes.swap(pending_);
+    for (const Change& change : changes) {
+        std::vector<int> handles;
+        for (const auto& entry : listeners_)
+            handles.push_back(entry.first);
+        for (const int handle : handles) {
+            const auto it = listeners_.find(handle);
+            if (it != listeners_.end())
+                it->second(change);
+        }
+    }
+}
+
+void SceneDocument::setFile(std::string file) { file_ = std::move(file); }
+void SceneDocument::setUnknownKeys(UnknownKeys keys) { unknown_keys_ = std::move(keys); }
+void SceneDocument::setAssetsOutsideFolderAllowed(bool allowed) { allow_outside_ = allowed; }
+void SceneDocument::reserveIdsBelow(NodeId next_id) { next_id_ = std::max(next_id_, next_id); }
+
+} // namespace lumis
