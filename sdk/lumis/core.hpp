@@ -2,7 +2,7 @@
 // Everything lumis::core offers in one include: images and the sphere, light estimation,
 // environment (IBL), polarization, geometry, capture, tracking and the frame pipeline.
 // Including single headers (<lumis/core/lights/detect_incident_lights.hpp>) builds faster;
-// tests/cli/check_public_headers.py keeps this list equal to the installed headers.
+// tests/api/check_public_headers.py keeps this list equal to the installed headers.
 #include <lumis/core/capture/dual_fisheye.hpp>
 #include <lumis/core/capture/file_sources.hpp>
 #include <lumis/core/capture/frame_source.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // Everything lumis::scene offers in one include: OpenSceneGraph nodes for the live estimate,
 // materials, glTF, offscreen rendering and compositing, AR scene files. Includes <lumis/core.hpp>.
-// tests/cli/check_public_headers.py keeps this list equal to the installed headers.
+// tests/api/check_public_headers.py keeps this list equal to the installed headers.
 #include <lumis/core.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/composite/ar_compositor.hpp>
