@@ -138,7 +138,7 @@ void DocumentEdit::setScript(NodeId id, const std::optional<ScriptComponent>& sc
 {
     const Node& n = node(id);
     if (script)
-        document_detail::checkScript(*script, doc_.allow_outside_, [&](NodeId other) { return doc_.node(other) != nullptr; },
+        document_detail::checkScript(*script, doc_.allow_outside_, [&](NodeId other) { return other < doc_.next_id_; },
                                      describe(n) + " script");
     doc_.nodes_.at(id).script = script;
     doc_.pending_.push_back({ChangeKind::Script, id, {}});
@@ -155,7 +155,7 @@ void DocumentEdit::setProperty(NodeId id, const std::string& property, const std
     else
         script.properties.erase(property);
     document_detail::checkPropertyName(property, describe(n) + " script.properties");
-    document_detail::checkScript(script, doc_.allow_outside_, [&](NodeId other) { return doc_.node(other) != nullptr; },
+    document_detail::checkScript(script, doc_.allow_outside_, [&](NodeId other) { return other < doc_.next_id_; },
                                  describe(n) + " script");
     doc_.nodes_.at(id).script = std::move(script);
     doc_.pending_.push_back({ChangeKind::Property, id, property});
@@ -239,7 +239,7 @@ void DocumentEdit::insert(std::vector<Node> subtree, NodeId parent, std::size_t 
     }
     checkDepth(depthOf(doc_.nodes_, parent) + height, "insert: " + describe(subtree[0]));
     int models = modelCount(doc_.nodes_);
-    const auto exists = [&](NodeId other) { return doc_.node(other) != nullptr || position.count(other) > 0; };
+    const auto exists = [&](NodeId other) { return other < doc_.next_id_ || position.count(other) > 0; };
     for (const Node& n : subtree) {
         const std::string who = describe(n);
         document_detail::checkText(n.name, who + " name");

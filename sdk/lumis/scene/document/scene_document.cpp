@@ -1,5 +1,6 @@
 #include <lumis/scene/document/scene_document.hpp>
 
+#include <lumis/core/error.hpp>
 #include <lumis/scene/document/commands.hpp>
 
 #include <filesystem>
@@ -116,6 +117,42 @@ void SceneDocument::deliver()
 void SceneDocument::setFile(std::string file) { file_ = std::move(file); }
 void SceneDocument::setUnknownKeys(UnknownKeys keys) { unknown_keys_ = std::move(keys); }
 void SceneDocument::setAssetsOutsideFolderAllowed(bool allowed) { allow_outside_ = allowed; }
-void SceneDocument::reserveIdsBelow(NodeId next_id) { next_id_ = std::max(next_id_, next_id); }
+void SceneDocument::setMaterialLibrary(MaterialLibrary library, std::string folder)
+{
+    materials_ = std::move(library);
+    library_folder_ = std::move(folder);
+}
+void SceneDocument::assign(SceneSettings settings, std::vector<Node> nodes, NodeId next_id)
+{
+    std::map<NodeId, Node> by_id;
+    std::vector<NodeId> roots;
+    for (Node& n : nodes) {
+        const std::string who = "node " + std::to_string(n.id);
+        if (n.id == kNoNode || n.id >= next_id)
+            throw Error(who + ": ids run from 1 to next_id - 1 (" + std::to_string(next_id - 1) + ")");
+        if (by_id.count(n.id))
+            throw Error(who + ": the id is used twice");
+        if (n.parent == kNoNode)
+            roots.push_back(n.id);
+        else if (!by_id.count(n.parent))
+            throw Error(who + ": its parent " + std::to_string(n.parent) + " does not come before it");
+        by_id.emplace(n.id, std::move(n));
+    }
+    std::size_t links = 0;
+    for (const auto& [id, n] : by_id)
+        for (const NodeId child : n.children) {
+            const auto it = by_id.find(child);
+            if (it == by_id.end() || it->second.parent != id)
+                throw Error("node " + std::to_string(id) + ": child " + std::to_string(child) + " does not name it as its parent");
+            ++links;
+        }
+    if (links + roots.size() != by_id.size())
+        throw Error("a node is missing from its parent's children");
+    nodes_ = std::move(by_id);
+    roots_ = std::move(roots);
+    settings_ = std::move(settings);
+    next_id_ = next_id;
+    retired_.clear();
+}
 
 } // namespace lumis

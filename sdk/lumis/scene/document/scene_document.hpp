@@ -254,7 +254,12 @@ public:
     void setFile(std::string file);
     void setUnknownKeys(UnknownKeys keys);
     void setAssetsOutsideFolderAllowed(bool allowed); // asset paths may leave the scene's folder
-    void reserveIdsBelow(NodeId next_id);              // ids a saved document had handed out
+    void setMaterialLibrary(MaterialLibrary library, std::string folder); // loaded from `folder`
+    // Replaces the settings, the nodes (parents before children, each listing its children in
+    // order; roots have parent kNoNode) and the id counter (every id below `next_id` counts as
+    // handed out), announcing nothing. The loader has checked the contents; this checks the
+    // tree (ids unique and below next_id, parents and children agree) and throws lumis::Error.
+    void assign(SceneSettings settings, std::vector<Node> nodes, NodeId next_id);
     bool assetsOutsideFolderAllowed() const { return allow_outside_; }
 
 private:

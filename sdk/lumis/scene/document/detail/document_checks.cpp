@@ -27,6 +27,41 @@ void checkVec3(const glm::dvec3& v, const std::string& where)
         checkFinite(v[k], where + "[" + std::to_string(k) + "]");
 }
 
+// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF): what JSON
+// text holds, so every name the document keeps can be saved.
+bool isUtf8(const std::string& text)
+{
+    for (std::size_t i = 0; i < text.size();) {
+        const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+        const unsigned c = byte(i);
+        std::size_t length = 0;
+        unsigned low = 0x80, high = 0xBF; // the allowed range of the second byte
+        if (c < 0x80)
+            length = 1;
+        else if (c >= 0xC2 && c <= 0xDF)
+            length = 2;
+        else if (c >= 0xE0 && c <= 0xEF) {
+            length = 3;
+            low = c == 0xE0 ? 0xA0 : 0x80;
+            high = c == 0xED ? 0x9F : 0xBF;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            length = 4;
+            low = c == 0xF0 ? 0x90 : 0x80;
+            high = c == 0xF4 ? 0x8F : 0xBF;
+        } else
+            return false;
+        if (i + length > text.size())
+            return false;
+        for (std::size_t k = 1; k < length; ++k) {
+            const unsigned b = byte(i + k);
+            if (b < (k == 1 ? low : 0x80u) || b > (k == 1 ? high : 0xBFu))
+                return false;
+        }
+        i += length;
+    }
+    return true;
+}
+
 } // namespace
 
 std::string describe(const Node& node)
@@ -44,6 +79,8 @@ void checkText(const std::string& text, const std::string& where)
                         " (kMaxSceneDocumentText)");
     if (text.find('\0') != std::string::npos)
         fail(where, "contains a NUL character");
+    if (!isUtf8(text))
+        fail(where, "is not valid UTF-8 text");
 }
 
 void checkFinite(double value, const std::string& where)
@@ -85,11 +122,11 @@ void checkColour(const Colour& colour, const std::string& where)
 }
 
 void checkMaterial(const MaterialComponent& material, const MaterialLibrary& library, const std::string& library_folder,
-                   const std::string& where)
+                   const std::string& where, const std::string& name_where)
 {
     const auto found = library.find(material.name);
     if (found == library.end())
-        fail(where + ".name", "no material '" + material.name.substr(0, 80) + "' in " +
+        fail(name_where.empty() ? where + ".name" : name_where, "no material '" + material.name.substr(0, 80) + "' in " +
                                   (library_folder.empty() ? std::string("the material library") : library_folder));
     const MaterialDefinition& m = found->second;
     std::set<std::string> switched;
@@ -128,18 +165,18 @@ void checkPropertyName(const std::string& name, const std::string& where)
     }
 }
 
-void checkPropertyValue(const PropertyValue& value, const std::function<bool(NodeId)>& node_exists, const std::string& where)
+void checkPropertyValue(const PropertyValue& value, const std::function<bool(NodeId)>& known_id, const std::string& where)
 {
     if (const double* d = std::get_if<double>(&value))
         checkFinite(*d, where);
     else if (const Colour* c = std::get_if<Colour>(&value))
         checkColour(*c, where);
     else if (const NodeRef* r = std::get_if<NodeRef>(&value))
-        if (r->id != kNoNode && !node_exists(r->id))
-            fail(where, "refers to node " + std::to_string(r->id) + ", which is not in the document");
+        if (r->id != kNoNode && !known_id(r->id))
+            fail(where, "refers to node " + std::to_string(r->id) + ", an id the document never had");
 }
 
-void checkScript(const ScriptComponent& script, bool allow_outside, const std::function<bool(NodeId)>& node_exists,
+void checkScript(const ScriptComponent& script, bool allow_outside, const std::function<bool(NodeId)>& known_id,
                  const std::string& where)
 {
     checkAssetPath(script.path, allow_outside, where + ".path");
@@ -148,7 +185,7 @@ void checkScript(const ScriptComponent& script, bool allow_outside, const std::f
                                         std::to_string(kMaxSceneDocumentProperties) + " (kMaxSceneDocumentProperties)");
     for (const auto& [name, value] : script.properties) {
         checkPropertyName(name, where + ".properties");
-        checkPropertyValue(value, node_exists, where + ".properties." + name);
+        checkPropertyValue(value, known_id, where + ".properties." + name);
     }
 }
 

@@ -21,14 +21,16 @@ void checkAssetPath(const std::string& path, bool allow_outside, const std::stri
 void checkTransform(const Transform& transform, const std::string& where);
 void checkColour(const Colour& colour, const std::string& where);
 // The name in the library, the variant's switches among its defines (at most one of each
-// exclusive group), the parameters against its schema (resolveParameters).
+// exclusive group), the parameters against its schema (resolveParameters). Errors name
+// where.name (or `name_where`), where.variant[i] and where.parameters.NAME.
 void checkMaterial(const MaterialComponent& material, const MaterialLibrary& library, const std::string& library_folder,
-                   const std::string& where);
+                   const std::string& where, const std::string& name_where = {});
 // A property name: a Lua identifier of at most 64 characters.
 void checkPropertyName(const std::string& name, const std::string& where);
-// `node_exists` answers for NodeRef values (kNoNode is always fine).
-void checkPropertyValue(const PropertyValue& value, const std::function<bool(NodeId)>& node_exists, const std::string& where);
-void checkScript(const ScriptComponent& script, bool allow_outside, const std::function<bool(NodeId)>& node_exists,
+// `known_id` answers for NodeRef values: whether the document has handed that id out (a
+// reference to a removed node stays valid data; a script finds the node gone). kNoNode is fine.
+void checkPropertyValue(const PropertyValue& value, const std::function<bool(NodeId)>& known_id, const std::string& where);
+void checkScript(const ScriptComponent& script, bool allow_outside, const std::function<bool(NodeId)>& known_id,
                  const std::string& where);
 void checkLight(const VirtualLightComponent& light, const std::string& where);
 // Everything but the material library (setSettings checks that by loading it).
