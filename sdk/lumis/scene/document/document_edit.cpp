@@ -192,7 +192,12 @@ void DocumentEdit::setSettings(const SceneSettings& settings)
     doc_.pending_.push_back({ChangeKind::Settings, kNoNode, {}});
 }
 
-NodeId DocumentEdit::newId() { return doc_.next_id_++; }
+NodeId DocumentEdit::newId()
+{
+    const NodeId id = doc_.next_id_++;
+    doc_.retired_.insert(id); // handed out and not in the document: insert() takes it, nothing else will
+    return id;
+}
 
 void DocumentEdit::insert(std::vector<Node> subtree, NodeId parent, std::size_t index)
 {

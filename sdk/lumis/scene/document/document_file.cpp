@@ -83,8 +83,9 @@ json settingsJson(const SceneSettings& s, const Writer& w)
     json rows = json::array();
     for (int row = 0; row < 3; ++row)
         rows.push_back(json::array({c.rotation[0][row], c.rotation[1][row], c.rotation[2][row]}));
-    j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
-                   {"R", rows}, {"t", vec3(c.translation)}};
+    if (c.width != 0 || c.height != 0)
+        j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
+                       {"R", rows}, {"t", vec3(c.translation)}};
     j["catcher"] = {{"z", s.catcher_z}, {"size", s.catcher_size}, {"albedo", vec3(s.catcher_albedo.rgb)}};
     j["estimate"] = {{"filter_lights", s.estimate.filter_lights}, {"detection_width", s.estimate.detection_width},
                      {"cube_face_size", s.estimate.cube_face_size}};

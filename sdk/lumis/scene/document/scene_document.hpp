@@ -118,7 +118,7 @@ struct EstimateSettings {
 
 struct SceneSettings {
     std::string description;
-    PinholeCamera camera;        // the AR camera (OpenCV K and pose, world → camera)
+    PinholeCamera camera;        // the AR camera (OpenCV K and pose, world → camera); 0 × 0: none yet
     std::string frame;           // the AR camera's frame (an image or a video), relative to the scene's folder
     std::string panorama;        // the 360° source (an image or a video), relative to the scene's folder
     double catcher_z = 0.0;      // the real floor: the plane z = catcher_z (the shadow catcher)
@@ -128,7 +128,7 @@ struct SceneSettings {
     std::string materials;       // material folder, relative to the scene's folder (empty: the default)
     EstimateSettings estimate;
     UnknownKeys unknown_keys;    // keys of the settings object this version does not know
-    bool operator==(const SceneSettings&) const = default;
+    bool operator==(const SceneSettings&) const; // every field, the camera's included
 };
 
 // What a change touched: a view updates exactly that part.
@@ -267,7 +267,7 @@ private:
     void deliver();
 
     std::map<NodeId, Node> nodes_;
-    std::set<NodeId> retired_; // removed in this session: only undo may bring them back
+    std::set<NodeId> retired_; // handed out, not in the document (removed, or new): insert() may take them
     std::vector<NodeId> roots_;
     SceneSettings settings_;
     NodeId next_id_ = 1;

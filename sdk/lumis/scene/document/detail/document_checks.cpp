@@ -207,8 +207,9 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
 {
     checkText(s.description, where + ".description");
     const PinholeCamera& c = s.camera;
+    const bool unset = c.width == 0 && c.height == 0; // a new document: no camera yet
     for (const auto& [side, name] : {std::pair{c.width, "width"}, std::pair{c.height, "height"}})
-        if (side < 1 || side > kMaxSceneDocumentCameraSide)
+        if (!unset && (side < 1 || side > kMaxSceneDocumentCameraSide))
             fail(where + ".camera." + name, "expected a whole number of pixels from 1 to " +
                                                 std::to_string(kMaxSceneDocumentCameraSide) + " (kMaxSceneDocumentCameraSide), not " +
                                                 std::to_string(side));
@@ -217,7 +218,7 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
                                     std::to_string(kMaxSceneDocumentCameraPixels) + " (kMaxSceneDocumentCameraPixels)");
     for (const auto& [v, name] : {std::pair{c.fx, "fx"}, std::pair{c.fy, "fy"}, std::pair{c.cx, "cx"}, std::pair{c.cy, "cy"}})
         checkFinite(v, where + ".camera." + name);
-    if (c.fx <= 0 || c.fy <= 0)
+    if (!unset && (c.fx <= 0 || c.fy <= 0))
         fail(where + ".camera", "fx and fy must be positive");
     for (int row = 0; row < 3; ++row)
         checkVec3(glm::dvec3(c.rotation[0][row], c.rotation[1][row], c.rotation[2][row]), where + ".camera.R[" + std::to_string(row) + "]");

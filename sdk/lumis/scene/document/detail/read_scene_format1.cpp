@@ -33,7 +33,8 @@ SceneSettings readSettings(const SceneJson& in, const json& j)
     s.unknown_keys = in.keepUnknownKeys(j, p, kSettingsKeys);
     if (const json* v = in.optional(j, "description"))
         s.description = in.text(p + ".description", *v);
-    s.camera = in.camera(p + ".camera", in.field(j, p, "camera"));
+    if (const json* v = in.optional(j, "camera"))
+        s.camera = in.camera(p + ".camera", *v);
     if (const json* v = in.optional(j, "frame"))
         s.frame = in.assetFile(p + ".frame", *v, "AR camera frame");
     if (const json* v = in.optional(j, "panorama"))
