@@ -11,7 +11,6 @@ namespace lumis::document_detail {
 namespace {
 
 constexpr std::string_view kSceneKeys[] = {"description", "camera", "frame", "panorama", "catcher", "objects", "materials"};
-constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo"};
 constexpr std::string_view kObjectKeys[] = {"description", "model", "position", "rotation_deg", "scale",
                                             "material", "parameters", "variant"};
 
@@ -74,15 +73,8 @@ LoadedScene readArSceneFile(const SceneJson& in, const json& j)
     s.camera = in.camera("$.camera", in.field(j, "$", "camera"));
     s.frame = in.assetFile("$.frame", in.field(j, "$", "frame"), "AR camera frame");
     s.panorama = in.assetFile("$.panorama", in.field(j, "$", "panorama"), "panorama");
-    if (const json* c = in.optional(j, "catcher")) {
-        in.checkKeys(*c, "$.catcher", kCatcherKeys);
-        if (const json* v = in.optional(*c, "z"))
-            s.catcher_z = in.number("$.catcher.z", *v);
-        if (const json* v = in.optional(*c, "size"))
-            s.catcher_size = in.number("$.catcher.size", *v);
-        if (const json* v = in.optional(*c, "albedo"))
-            s.catcher_albedo.rgb = in.vec3("$.catcher.albedo", *v);
-    }
+    if (const json* c = in.optional(j, "catcher"))
+        in.catcher("$.catcher", *c, s);
     checkSettings(s, in.allowOutside(), in.where("$"));
     const json& objects = in.field(j, "$", "objects");
     if (!objects.is_array())

@@ -14,7 +14,6 @@ namespace {
 constexpr std::string_view kTopKeys[] = {"lumis_scene", "next_id", "settings", "nodes"};
 constexpr std::string_view kSettingsKeys[] = {"description", "camera", "frame", "panorama", "catcher",
                                               "real_mesh", "materials", "estimate"};
-constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo"};
 constexpr std::string_view kEstimateKeys[] = {"filter_lights", "detection_width", "cube_face_size"};
 constexpr std::string_view kNodeKeys[] = {"id", "name", "description", "parent", "visible", "transform",
                                           "model", "material", "script", "light"};
@@ -43,15 +42,8 @@ SceneSettings readSettings(const SceneJson& in, const json& j)
         s.real_mesh = in.assetFile(p + ".real_mesh", *v, "real-scene mesh");
     if (const json* v = in.optional(j, "materials"))
         s.materials = in.assetFolder(p + ".materials", *v);
-    if (const json* c = in.optional(j, "catcher")) {
-        in.checkKeys(*c, p + ".catcher", kCatcherKeys);
-        if (const json* v = in.optional(*c, "z"))
-            s.catcher_z = in.number(p + ".catcher.z", *v);
-        if (const json* v = in.optional(*c, "size"))
-            s.catcher_size = in.number(p + ".catcher.size", *v);
-        if (const json* v = in.optional(*c, "albedo"))
-            s.catcher_albedo.rgb = in.vec3(p + ".catcher.albedo", *v);
-    }
+    if (const json* c = in.optional(j, "catcher"))
+        in.catcher(p + ".catcher", *c, s);
     if (const json* e = in.optional(j, "estimate")) {
         in.checkKeys(*e, p + ".estimate", kEstimateKeys);
         if (const json* v = in.optional(*e, "filter_lights"))

@@ -212,6 +212,18 @@ PinholeCamera SceneJson::camera(const std::string& path, const json& cam) const
     return c;
 }
 
+void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s) const
+{
+    constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo"};
+    checkKeys(j, path, kCatcherKeys);
+    if (const json* v = optional(j, "z"))
+        s.catcher_z = number(path + ".z", *v);
+    if (const json* v = optional(j, "size"))
+        s.catcher_size = number(path + ".size", *v);
+    if (const json* v = optional(j, "albedo"))
+        s.catcher_albedo.rgb = vec3(path + ".albedo", *v);
+}
+
 void SceneJson::loadLibrary(LoadedScene& scene) const
 {
     scene.library_folder = scene.settings.materials.empty() ? default_materials_ : resolve(scene.settings.materials);

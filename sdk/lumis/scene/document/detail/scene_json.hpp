@@ -58,6 +58,8 @@ public:
     std::string resolve(const std::string& asset) const;
 
     PinholeCamera camera(const std::string& path, const json& j) const;
+    // {"z", "size", "albedo"}, each optional, into the settings.
+    void catcher(const std::string& path, const json& j, SceneSettings& settings) const;
     // The material library of the scene (its "materials" folder, else the default), loaded once.
     void loadLibrary(LoadedScene& scene) const;
 
