@@ -4,6 +4,7 @@
 // tests/api/check_public_headers.py keeps this list equal to the installed headers.
 #include <lumis/core.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/composite/ar_compositor.hpp>
 #include <lumis/scene/document/commands.hpp>
 #include <lumis/scene/document/document_file.hpp>
@@ -25,3 +26,5 @@
 #include <lumis/scene/nodes/video_background.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include <lumis/scene/render/pinhole_projection.hpp>
+#include <lumis/scene/view/scene_view.hpp>
+#include <lumis/scene/view/virtual_lights.hpp>

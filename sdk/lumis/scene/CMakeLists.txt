@@ -15,7 +15,7 @@ target_link_libraries(lumis_osg INTERFACE "$<BUILD_INTERFACE:${OPENSCENEGRAPH_LI
                       "$<INSTALL_INTERFACE:lumis::OpenSceneGraph>" OpenGL::GL)
 
 # One folder per capability; every source in it (and in its detail/) belongs to the library.
-set(LUMIS_SCENE_CAPABILITIES render gltf materials nodes composite ar live document)
+set(LUMIS_SCENE_CAPABILITIES render gltf materials nodes composite ar live document view)
 set(LUMIS_SCENE_SOURCES)
 foreach(capability IN LISTS LUMIS_SCENE_CAPABILITIES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${capability}/*.cpp

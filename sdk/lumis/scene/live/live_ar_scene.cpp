@@ -2,70 +2,88 @@
 
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/color.hpp>
-#include <lumis/scene/gltf/gltf_loader.hpp>
-#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/environment_probe.hpp>
-#include <lumis/scene/nodes/horizontal_plane.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
-#include <lumis/scene/nodes/local_probe.hpp>
 #include <lumis/scene/nodes/shadowed_scene.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include <lumis/scene/render/pinhole_projection.hpp>
+#include <lumis/scene/view/scene_view.hpp>
+#include <lumis/scene/view/virtual_lights.hpp>
 
 #include <opencv2/imgproc.hpp>
-#include <osg/ComputeBoundsVisitor>
-#include <osg/Geode>
-#include <osg/MatrixTransform>
 #include <osgShadow/ShadowedScene>
-
-#include <algorithm>
-#include <set>
 
 namespace lumis {
 namespace {
 
-void addInputs(PipelineDemand& demand, const std::set<std::string>& inputs)
+bool sameCamera(const PinholeCamera& a, const PinholeCamera& b)
 {
-    demand.lights = demand.lights || inputs.count("lights") > 0;
-    demand.ambient_sh = demand.ambient_sh || inputs.count("ambient_sh") > 0;
-    demand.environment = demand.environment || inputs.count("environment") > 0;
-    demand.glossy_environment = demand.glossy_environment || inputs.count("glossy_environment") > 0;
+    return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.width == b.width && a.height == b.height &&
+           a.rotation == b.rotation && a.translation == b.translation && a.near == b.near;
 }
 
 } // namespace
 
 struct LiveArScene::Impl {
+    // Declared first, destroyed last: the view and the subscription go before the document.
+    std::unique_ptr<SceneDocument> owned; // the ArScene constructor's document
+    const SceneDocument* doc = nullptr;
+    SceneDocument* follow = nullptr;
+    int subscription = 0;
+    std::unique_ptr<SceneView> view;
     PinholeCamera camera;
-    std::string file;
+    PinholeCamera settings_camera; // the document's, as last applied
     osg::ref_ptr<LightRig> rig;
     EnvironmentProbe probe;
     osg::ref_ptr<osg::Uniform> camera_position;
-    osg::ref_ptr<osg::Geode> floor;
-    osg::ref_ptr<osg::Group> virtual_root;
     osg::ref_ptr<osgShadow::ShadowedScene> shadowed;
     std::unique_ptr<OffscreenRenderer> renderer;
     std::unique_ptr<ArCompositor> compositor;
-    PipelineDemand base_demand;          // from the materials (no pose, no AR frame)
-    std::map<int, std::unique_ptr<LocalProbe>> local_probes; // objects whose material reads one
+    // The last estimate (its lights and ambient SH) and what the rig gets: those lights merged
+    // with the document's virtual lights. Reused: nothing is allocated per frame once they are large enough.
+    LightEstimate estimate, merged;
+    unsigned long long lights_version = 0; // of the virtual lights in `merged`
+    bool rig_fed = false;
     cv::Mat frame_linear;
     cv::Mat srgb_lut;
 };
 
+LiveArScene::LiveArScene(SceneDocument& document, int width, int height) : impl_(std::make_unique<Impl>())
+{
+    init(document, &document, width, height);
+}
+
 LiveArScene::LiveArScene(const ArScene& scene, int width, int height) : impl_(std::make_unique<Impl>())
 {
+    impl_->owned = std::make_unique<SceneDocument>(sceneDocumentOf(scene));
+    init(*impl_->owned, impl_->owned.get(), width, height);
+}
+
+LiveArScene::LiveArScene(const SceneDocument& document, int width, int height, Still) : impl_(std::make_unique<Impl>())
+{
+    init(document, nullptr, width, height);
+}
+
+std::unique_ptr<LiveArScene> LiveArScene::still(const SceneDocument& document, int width, int height)
+{
+    return std::unique_ptr<LiveArScene>(new LiveArScene(document, width, height, Still{}));
+}
+
+void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int width, int height)
+{
     Impl& s = *impl_;
-    s.camera = scene.camera;
-    s.file = scene.file;
-    const int w = width > 0 ? width : scene.camera.width;
-    const int h = height > 0 ? height : scene.camera.height;
-    const auto library = loadMaterialLibrary(scene.materials);
-    const auto material = [&](const std::string& name, const std::string& where) -> const MaterialDefinition& {
-        const auto it = library.find(name);
-        if (it == library.end())
-            throw Error(scene.file + ": " + where + ".material: no material '" + name + "' in " + scene.materials);
-        return it->second;
-    };
+    s.doc = &document;
+    s.view = follow ? std::make_unique<SceneView>(*follow) : SceneView::snapshot(document);
+    const PinholeCamera& camera = document.settings().camera;
+    s.camera = s.settings_camera = camera;
+    const int w = width > 0 ? width : camera.width;
+    const int h = height > 0 ? height : camera.height;
+    if (w <= 0 || h <= 0)
+        throw Error((document.file().empty() ? std::string("the scene document") : document.file()) +
+                    ": no camera to render with (settings.camera is " + std::to_string(camera.width) + " × " +
+                    std::to_string(camera.height) + "): give the document a camera or the scene a render size");
 
     s.rig = new LightRig;
     osg::StateSet* root_state = s.rig->getOrCreateStateSet();
@@ -73,77 +91,60 @@ LiveArScene::LiveArScene(const ArScene& scene, int width, int height) : impl_(st
     s.camera_position = new osg::Uniform(kCameraPositionUniform, osg::Vec3(0, 0, 0));
     root_state->addUniform(s.camera_position);
     root_state->addUniform(new osg::Uniform(kLinearOutputUniform, true));
-
-    // The real floor, modelled for differential rendering: receives the objects' shadows.
-    const MaterialDefinition& lambert = material("lambert", "$.catcher");
-    const std::set<std::string> floor_variant = {"SHADOWS"};
-    s.floor = makeHorizontalPlane(scene.catcher_z, scene.catcher_size);
-    s.floor->getOrCreateStateSet()->setAttributeAndModes(buildProgram(lambert, floor_variant));
-    applyParameters(*s.floor->getOrCreateStateSet(), lambert,
-                    resolveParameters(lambert, {{"albedo", {scene.catcher_albedo.x, scene.catcher_albedo.y, scene.catcher_albedo.z}}},
-                                      scene.file + ": $.catcher"));
-    s.floor->setNodeMask(kReceivesShadowMask);
-    s.rig->addChild(s.floor);
-    addInputs(s.base_demand, materialInputs(lambert, floor_variant));
-
-    s.virtual_root = new osg::Group;
-    s.virtual_root->setNodeMask(kCastsShadowMask | kReceivesShadowMask);
-    for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-        const SceneObject& o = scene.objects[k];
-        const MaterialDefinition& m = material(o.material, o.json_path);
-        std::set<std::string> variant(o.variant.begin(), o.variant.end());
-        if (std::find(m.defines.begin(), m.defines.end(), "SHADOWS") != m.defines.end())
-            variant.insert("SHADOWS");
-        osg::ref_ptr<osg::MatrixTransform> placed = new osg::MatrixTransform;
-        const glm::dvec3 r = o.rotation_deg * (osg::PI / 180.0);
-        placed->setMatrix(osg::Matrixd::scale(o.scale, o.scale, o.scale) *
-                          osg::Matrixd::rotate(r.x, osg::X_AXIS, r.y, osg::Y_AXIS, r.z, osg::Z_AXIS) *
-                          osg::Matrixd::translate(o.position.x, o.position.y, o.position.z));
-        placed->addChild(loadGltf(o.model));
-        osg::StateSet* state = placed->getOrCreateStateSet();
-        state->setAttributeAndModes(buildProgram(m, variant));
-        applyParameters(*state, m, resolveParameters(m, o.parameters, scene.file + ": " + o.json_path + ".parameters"));
-        s.virtual_root->addChild(placed);
-
-        const std::set<std::string> inputs = materialInputs(m, variant);
-        addInputs(s.base_demand, inputs);
-        if (inputs.count("local_sample")) {
-            // The object's box in world space (the placed transform is directly under the root).
-            osg::ComputeBoundsVisitor bounds;
-            placed->accept(bounds);
-            const osg::BoundingBox& b = bounds.getBoundingBox();
-            LocalSampleRequest request;
-            request.object_id = static_cast<int>(k);
-            request.bounds.min = {b.xMin(), b.yMin(), b.zMin()};
-            request.bounds.max = {b.xMax(), b.yMax(), b.zMax()};
-            s.base_demand.local_samples.push_back(request);
-            auto probe = std::make_unique<LocalProbe>();
-            probe->apply(*state);
-            s.local_probes[request.object_id] = std::move(probe);
-        }
-    }
-    s.rig->addChild(s.virtual_root);
+    // The real floor, modelled for differential rendering (it receives the objects' shadows),
+    // then the document's nodes.
+    s.rig->addChild(s.view->realRoot());
+    s.rig->addChild(s.view->virtualRoot());
     s.shadowed = makeShadowedScene(s.rig.get());
 
     s.renderer = std::make_unique<OffscreenRenderer>(w, h);
     s.renderer->setScene(s.shadowed.get());
-    s.compositor = std::make_unique<ArCompositor>(*s.renderer, s.floor.get(), s.virtual_root.get());
-    setCamera(scene.camera);
+    s.compositor = std::make_unique<ArCompositor>(*s.renderer, s.view->realRoot(), s.view->virtualRoot());
+    setCamera(camera);
+    if (follow) {
+        s.follow = follow;
+        // A new camera in the settings moves the view's camera (a tracked pose moves it again
+        // on the next tracked frame).
+        s.subscription = follow->subscribe([impl = impl_.get(), this](const Change& change) {
+            if (change.kind != ChangeKind::Settings || sameCamera(impl->doc->settings().camera, impl->settings_camera))
+                return;
+            impl->settings_camera = impl->doc->settings().camera;
+            setCamera(impl->settings_camera);
+        });
+    }
 }
 
-LiveArScene::~LiveArScene() = default;
+LiveArScene::~LiveArScene()
+{
+    if (impl_->follow)
+        impl_->follow->unsubscribe(impl_->subscription);
+}
 
 PipelineDemand LiveArScene::demand(bool tracked_camera) const
 {
-    PipelineDemand d = impl_->base_demand;
+    PipelineDemand d = impl_->view->demand();
     d.ar_frame = d.ar_frame || tracked_camera;
     d.camera_pose = d.camera_pose || tracked_camera;
     return d;
 }
 
+// The rig gets the last estimate's lights and the document's virtual lights, strongest first.
+void LiveArScene::feedRig()
+{
+    Impl& s = *impl_;
+    const std::vector<Light>& virtual_lights = s.view->virtualLights();
+    s.lights_version = s.view->lightsVersion();
+    mergeLights(s.estimate.lights, virtual_lights, s.merged.lights);
+    s.merged.ambient_sh = s.estimate.ambient_sh;
+    s.rig->setEstimate(s.merged, s.view->demand().lights ? LightRig::kMaxLights : 0);
+    s.rig_fed = true;
+}
+
 void LiveArScene::setLights(const LightEstimate& estimate)
 {
-    impl_->rig->setEstimate(estimate, impl_->base_demand.lights ? LightRig::kMaxLights : 0);
+    impl_->estimate.lights.assign(estimate.lights.begin(), estimate.lights.end());
+    impl_->estimate.ambient_sh = estimate.ambient_sh;
+    feedRig();
 }
 
 void LiveArScene::setEnvironment(const CubeMap& cube, const PrefilteredCubeMap* prefiltered)
@@ -153,9 +154,8 @@ void LiveArScene::setEnvironment(const CubeMap& cube, const PrefilteredCubeMap* 
 
 void LiveArScene::setLocalSample(int object_id, const LocalSample* sample)
 {
-    const auto it = impl_->local_probes.find(object_id);
-    if (it != impl_->local_probes.end())
-        it->second->update(sample);
+    if (object_id > 0)
+        impl_->view->setLocalSample(static_cast<NodeId>(object_id), sample);
 }
 
 void LiveArScene::setCamera(const PinholeCamera& camera)
@@ -174,7 +174,7 @@ void LiveArScene::apply(const FrameOutputs& outputs)
     if (outputs.lights_updated || outputs.sh_updated)
         setLights(outputs.estimate);
     if (outputs.cube_map && (outputs.cube_faces_rebuilt > 0 || outputs.prefiltered_updated))
-        setEnvironment(*outputs.cube_map, impl_->base_demand.glossy_environment ? outputs.prefiltered : nullptr);
+        setEnvironment(*outputs.cube_map, impl_->view->demand().glossy_environment ? outputs.prefiltered : nullptr);
     for (const auto& [id, sample] : outputs.local_samples)
         setLocalSample(id, sample);
     if (outputs.tracking && outputs.tracking->state != TrackingState::NeverSeen)
@@ -184,6 +184,9 @@ void LiveArScene::apply(const FrameOutputs& outputs)
 ArFrame LiveArScene::render(const cv::Mat& camera_frame)
 {
     Impl& s = *impl_;
+    // A virtual light moved, appeared or went since the rig was fed: feed it again.
+    if (s.rig_fed ? s.view->lightsVersion() != s.lights_version : !s.view->virtualLights().empty())
+        feedRig();
     if (camera_frame.type() == CV_8UC3) {
         // sRGB → linear: the exact transfer function tabulated for the 256 byte values.
         if (s.srgb_lut.empty()) {
@@ -195,7 +198,7 @@ ArFrame LiveArScene::render(const cv::Mat& camera_frame)
     } else if (camera_frame.type() == CV_32FC3) {
         s.frame_linear = camera_frame;
     } else {
-        throw Error(s.file + ": the AR camera frame must be CV_8UC3 (sRGB) or CV_32FC3 (linear)");
+        throw Error(s.doc->file() + ": the AR camera frame must be CV_8UC3 (sRGB) or CV_32FC3 (linear)");
     }
     cv::Mat frame = s.frame_linear;
     if (frame.cols != s.renderer->width() || frame.rows != s.renderer->height())
@@ -208,5 +211,7 @@ const RenderTiming& LiveArScene::lastRenderTiming() const { return impl_->render
 int LiveArScene::height() const { return impl_->renderer->height(); }
 const PinholeCamera& LiveArScene::camera() const { return impl_->camera; }
 osg::Group* LiveArScene::root() { return impl_->rig.get(); }
+const SceneDocument& LiveArScene::document() const { return *impl_->doc; }
+const SceneView& LiveArScene::view() const { return *impl_->view; }
 
 } // namespace lumis

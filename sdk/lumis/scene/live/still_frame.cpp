@@ -3,7 +3,7 @@
 #include <lumis/core/capture/file_sources.hpp>
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/image_io.hpp>
-#include <lumis/core/pipeline/frame_pipeline.hpp>
+#include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -15,16 +15,35 @@
 namespace lumis {
 namespace {
 
+// An ArScene's limits are the document's: one check serves both.
+static_assert(kMaxArCameraSide == kMaxSceneDocumentCameraSide && kMaxArCameraPixels == kMaxSceneDocumentCameraPixels);
+
+// How the errors name the scene's parts: a scene file of either format says the same.
+struct SceneNames {
+    std::string camera;     // "$.camera"
+    std::string size_limit; // the constants a render size is bounded by
+};
+
+void checkRenderSize(const std::string& file, int width, int height, const SceneNames& names)
+{
+    if (width < 0 || height < 0 || width > kMaxSceneDocumentCameraSide || height > kMaxSceneDocumentCameraSide ||
+        static_cast<long long>(width) * height > kMaxSceneDocumentCameraPixels)
+        throw Error(file + ": a render size of " + std::to_string(width) + " × " + std::to_string(height) + " is outside 1 to " +
+                    std::to_string(kMaxSceneDocumentCameraSide) + " per side and " + std::to_string(kMaxSceneDocumentCameraPixels) +
+                    " pixels (" + names.size_limit + ")");
+}
+
 // The intrinsics refer to the camera's size: a frame of another size is scaled to it, which only
 // keeps the geometry when the aspect ratios agree.
-void checkFrameFitsCamera(const ArScene& scene, cv::Size frame)
+void checkFrameFitsCamera(const SceneDocument& document, const std::string& frame_file, cv::Size frame, const SceneNames& names)
 {
-    const double camera_aspect = static_cast<double>(scene.camera.width) / scene.camera.height;
+    const PinholeCamera& camera = document.settings().camera;
+    const double camera_aspect = static_cast<double>(camera.width) / camera.height;
     const double frame_aspect = static_cast<double>(frame.width) / frame.height;
     if (std::abs(frame_aspect / camera_aspect - 1.0) > kMaxFrameAspectMismatch)
-        throw Error(scene.file + ": the frame '" + scene.frame + "' is " + std::to_string(frame.width) + " × " +
-                    std::to_string(frame.height) + " but $.camera is " + std::to_string(scene.camera.width) + " × " +
-                    std::to_string(scene.camera.height) +
+        throw Error(document.file() + ": the frame '" + frame_file + "' is " + std::to_string(frame.width) + " × " +
+                    std::to_string(frame.height) + " but " + names.camera + " is " + std::to_string(camera.width) + " × " +
+                    std::to_string(camera.height) +
                     ": their aspect ratios differ, so the frame would be drawn squeezed (give the camera the frame's size)");
 }
 
@@ -34,35 +53,34 @@ double stageMs(const FrameOutputs& out, Stage stage)
     return ms > 0.0 ? ms : 0.0; // −1: did not run
 }
 
-} // namespace
-
-ArRenderResult renderArScene(const ArScene& scene, int width, int height)
+ArRenderResult render(const SceneDocument& document, int width, int height, const SceneNames& names)
 {
-    if (width < 0 || height < 0 || width > kMaxArCameraSide || height > kMaxArCameraSide ||
-        static_cast<long long>(width) * height > kMaxArCameraPixels)
-        throw Error(scene.file + ": a render size of " + std::to_string(width) + " × " + std::to_string(height) +
-                    " is outside 1 to " + std::to_string(kMaxArCameraSide) + " per side and " + std::to_string(kMaxArCameraPixels) +
-                    " pixels (kMaxArCameraSide, kMaxArCameraPixels)");
+    checkRenderSize(document.file(), width, height, names);
+    const SceneSettings& settings = document.settings();
     // The frame first: a frame that does not fit the camera is refused before any work.
-    const cv::Mat camera_frame = readLinearImage(scene.frame).rgb;
-    checkFrameFitsCamera(scene, camera_frame.size());
+    const std::string frame_file = document.resolvePath(settings.frame);
+    const cv::Mat camera_frame = readLinearImage(frame_file).rgb;
+    checkFrameFitsCamera(document, frame_file, camera_frame.size(), names);
 
-    LiveArScene live(scene, width, height);
+    const std::unique_ptr<LiveArScene> live = LiveArScene::still(document, width, height);
     // The panorama as the still-image source of `lumis live` reads it (EXR/HDR linear, others sRGB).
-    const Frame panorama = readImageFrame(scene.panorama);
+    const Frame panorama = readImageFrame(document.resolvePath(settings.panorama));
     // Local samples are cut at the camera's own resolution, which the intrinsics refer to.
     Frame ar;
     ar.format = PixelFormat::RgbFloat;
-    if (camera_frame.cols != scene.camera.width || camera_frame.rows != scene.camera.height)
-        cv::resize(camera_frame, ar.data, cv::Size(scene.camera.width, scene.camera.height), 0, 0, cv::INTER_AREA);
+    if (camera_frame.cols != settings.camera.width || camera_frame.rows != settings.camera.height)
+        cv::resize(camera_frame, ar.data, cv::Size(settings.camera.width, settings.camera.height), 0, 0, cv::INTER_AREA);
     else
         ar.data = camera_frame;
     ar.width = ar.data.cols;
     ar.height = ar.data.rows;
 
-    PipelineDemand demand = live.demand(false);
+    PipelineDemand demand = live->demand(false);
     demand.lights = true; // the result reports the estimate, whatever the materials read
-    FramePipeline pipeline(FramePipelineOptions::stillFrame(scene.camera));
+    FramePipelineOptions options = FramePipelineOptions::stillFrame(settings.camera);
+    applyEstimateSettings(settings.estimate, options);
+    options.filter_lights = false; // one frame: nothing to filter
+    FramePipeline pipeline(options);
     const FrameOutputs& out = pipeline.process(&panorama, &ar, demand);
 
     ArRenderResult result;
@@ -70,20 +88,44 @@ ArRenderResult renderArScene(const ArScene& scene, int width, int height)
     result.timing.estimate_ms = stageMs(out, Stage::DecodePanorama) + stageMs(out, Stage::Lights);
     result.timing.environment_ms = stageMs(out, Stage::CubeMap) + stageMs(out, Stage::Prefilter);
     const auto t = std::chrono::steady_clock::now();
-    live.apply(out);
+    live->apply(out);
     result.timing.upload_ms = stageMs(out, Stage::LocalSamples) +
                               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 
-    live.render(camera_frame); // first frame: programs compile, the shadow map settles
-    const ArFrame frame = live.render(camera_frame);
+    live->render(camera_frame); // first frame: programs compile, the shadow map settles
+    const ArFrame frame = live->render(camera_frame);
     result.timing.draw_ms = frame.render_ms;
-    result.timing.readback_ms = live.lastRenderTiming().readback_ms * 3.0; // three passes
+    result.timing.readback_ms = live->lastRenderTiming().readback_ms * 3.0; // three passes
     result.timing.composite_ms = frame.composite_ms;
     result.composite = frame.composite;
     result.with_virtual = frame.with_virtual;
     result.real_only = frame.real_only;
     result.mask = frame.mask;
     return result;
+}
+
+} // namespace
+
+void applyEstimateSettings(const EstimateSettings& settings, FramePipelineOptions& options)
+{
+    if (settings.detection_width > 0)
+        options.detection.working_width = settings.detection_width;
+    if (settings.cube_face_size > 0)
+        options.cube_map.size = settings.cube_face_size;
+    if (!settings.filter_lights)
+        options.filter_lights = false;
+}
+
+ArRenderResult renderArScene(const SceneDocument& document, int width, int height)
+{
+    return render(document, width, height, {"the scene's camera", "kMaxSceneDocumentCameraSide, kMaxSceneDocumentCameraPixels"});
+}
+
+ArRenderResult renderArScene(const ArScene& scene, int width, int height)
+{
+    const SceneNames names{"$.camera", "kMaxArCameraSide, kMaxArCameraPixels"};
+    checkRenderSize(scene.file, width, height, names); // before the library is read
+    return render(sceneDocumentOf(scene), width, height, names);
 }
 
 } // namespace lumis

@@ -1,11 +1,13 @@
 #pragma once
-// One AR frame from a scene file (lumis render): the scene's 360° panorama and AR camera frame go
+// One AR frame from a scene (lumis render): the scene's 360° panorama and AR camera frame go
 // through one FramePipeline run (FramePipelineOptions::stillFrame: full-resolution detection,
 // the camera registered where the scene puts it), whose outputs a LiveArScene applies and renders
 // as the differential composite (docs/rendering.md). Estimation happens in core, once; a live
 // stream and a still frame are lit by the same code.
 #include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/core/pipeline/frame_pipeline.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/document/scene_document.hpp>
 
 #include <opencv2/core/mat.hpp>
 
@@ -22,12 +24,20 @@ struct ArRenderResult {
     ArRenderTiming timing;
 };
 
-// Renders the scene at its camera's size (or `width` × `height`, scaling the intrinsics). The
-// frame must have the camera's size, or its aspect ratio within kMaxFrameAspectMismatch (it is
-// then scaled to the camera's size, which the intrinsics refer to); any other frame is refused
-// with an Error naming both sizes rather than drawn squeezed. The lights are always estimated
-// (the result reports them); the environment and local samples only when a material reads them.
+// Renders the document at its camera's size (or `width` × `height`, scaling the intrinsics). The
+// frame (settings.frame) must have the camera's size, or its aspect ratio within
+// kMaxFrameAspectMismatch (it is then scaled to the camera's size, which the intrinsics refer
+// to); any other frame is refused with an Error naming both sizes rather than drawn squeezed.
+// The lights are always estimated (the result reports them, without the document's virtual
+// lights); the environment and local samples only when a material reads them. The estimate's
+// settings (detection width, cube face size) apply; a still frame has no light filter.
 inline constexpr double kMaxFrameAspectMismatch = 0.01; // relative
+ArRenderResult renderArScene(const SceneDocument& document, int width = 0, int height = 0);
+// The same for an AR scene as loadArScene reads it (drawn through sceneDocumentOf).
 ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
+
+// A document's estimate settings on pipeline options: detection at its working width and cube
+// faces of its size (0 keeps the options' own); filter_lights off turns the light filter off.
+void applyEstimateSettings(const EstimateSettings& settings, FramePipelineOptions& options);
 
 } // namespace lumis

@@ -1,0 +1,86 @@
+#include <lumis/scene/view/detail/view_assets.hpp>
+
+#include <lumis/scene/gltf/gltf_loader.hpp>
+#include <lumis/scene/materials/material_program.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
+
+#include <osg/Uniform>
+
+#include <algorithm>
+
+namespace lumis::view_detail {
+
+osg::Matrixd localMatrix(const Transform& t)
+{
+    const glm::dvec3 r = t.rotation_deg * (osg::PI / 180.0);
+    return osg::Matrixd::scale(t.scale.x, t.scale.y, t.scale.z) *
+           osg::Matrixd::rotate(r.x, osg::X_AXIS, r.y, osg::Y_AXIS, r.z, osg::Z_AXIS) *
+           osg::Matrixd::translate(t.position.x, t.position.y, t.position.z);
+}
+
+std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant)
+{
+    std::set<std::string> defines(variant.begin(), variant.end());
+    if (std::find(material.defines.begin(), material.defines.end(), "SHADOWS") != material.defines.end())
+        defines.insert("SHADOWS");
+    return defines;
+}
+
+void setParameterUniform(osg::StateSet& state, const MaterialParameter& p, const ParameterValue& value)
+{
+    const glm::dvec4& v = value.value;
+    const std::string uniform = kParameterUniformPrefix + p.name;
+    switch (p.type) {
+    case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
+    case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
+    case ParameterType::Bool: state.getOrCreateUniform(uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
+    case ParameterType::Color:
+    case ParameterType::Vec3:
+        state.getOrCreateUniform(uniform, osg::Uniform::FLOAT_VEC3)
+            ->set(osg::Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
+        break;
+    }
+}
+
+osg::ref_ptr<osg::Node> ModelCache::acquire(const std::string& path, int& loaded)
+{
+    auto it = models_.find(path);
+    if (it == models_.end()) {
+        osg::ref_ptr<osg::Node> model = loadGltf(path);
+        ++loaded;
+        it = models_.emplace(path, std::make_pair(model, 0)).first;
+    }
+    ++it->second.second;
+    return it->second.first;
+}
+
+osg::ref_ptr<osg::Node> ModelCache::reload(const std::string& path, int& loaded)
+{
+    osg::ref_ptr<osg::Node> model = loadGltf(path);
+    ++loaded;
+    auto& entry = models_[path];
+    entry.first = model;
+    return model;
+}
+
+void ModelCache::release(const std::string& path)
+{
+    const auto it = models_.find(path);
+    if (it != models_.end() && --it->second.second <= 0)
+        models_.erase(it);
+}
+
+osg::ref_ptr<osg::Program> ProgramCache::get(const MaterialDefinition& material, const std::set<std::string>& variant,
+                                             int& built)
+{
+    auto key = std::make_pair(material.name, variant);
+    const auto it = programs_.find(key);
+    if (it != programs_.end())
+        return it->second;
+    osg::ref_ptr<osg::Program> program = buildProgram(material, variant);
+    ++built;
+    programs_.emplace(std::move(key), program);
+    return program;
+}
+
+} // namespace lumis::view_detail
