@@ -14,7 +14,9 @@
 #include <lumis/core/io/file_io.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>
 #ifdef LUMIS_HAVE_SCENE
+#include <lumis/scene/document/document_file.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
+#include <lumis/scene/live/still_frame.hpp>
 #endif
 
 #include <nlohmann/json.hpp>
@@ -196,19 +198,24 @@ int runLive(const LiveArguments& a)
     PipelineDemand demand;
     std::string scene_frame, scene_panorama; // inputs the scene names
 #ifdef LUMIS_HAVE_SCENE
+    // The scene as a document (either file format); the live scene draws it and follows its
+    // commands, so its demand is asked again every frame.
+    std::unique_ptr<SceneDocument> document;
     std::unique_ptr<LiveArScene> scene;
     cv::Mat still_ar_frame;
 #endif
     if (!scene_path.empty()) {
 #ifdef LUMIS_HAVE_SCENE
         const char* materials = std::getenv("LUMIS_MATERIALS");
-        const ArScene description = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
-        scene_frame = description.frame;
-        scene_panorama = description.panorama;
-        scene = std::make_unique<LiveArScene>(description, a.render_width, a.render_height);
+        document = std::make_unique<SceneDocument>(loadSceneDocument(scene_path, materials ? materials : LUMIS_MATERIALS_DIR));
+        const SceneSettings& settings = document->settings();
+        scene_frame = settings.frame.empty() ? std::string() : document->resolvePath(settings.frame);
+        scene_panorama = settings.panorama.empty() ? std::string() : document->resolvePath(settings.panorama);
+        applyEstimateSettings(settings.estimate, options);
+        scene = std::make_unique<LiveArScene>(*document, a.render_width, a.render_height);
         demand = scene->demand(tracked);
-        if (ar_location.empty())
-            still_ar_frame = readLinearImage(description.frame).rgb;
+        if (ar_location.empty() && !scene_frame.empty())
+            still_ar_frame = readLinearImage(scene_frame).rgb;
 #else
         throw Error("--scene needs lumis built with its scene layer (LUMIS_BUILD_SCENE=ON)");
 #endif
@@ -269,6 +276,10 @@ int runLive(const LiveArguments& a)
                 break;
             continue; // a live device timed out or is reconnecting: try again
         }
+#ifdef LUMIS_HAVE_SCENE
+        if (scene)
+            demand = scene->demand(tracked); // it follows the document's materials
+#endif
         const FrameOutputs& out = pipeline.process(have_pano ? &pano.frame : nullptr, have_ar ? &ar.frame : nullptr, demand);
         if (!a.quiet)
             std::printf("%s\n", dumpFiniteJson(frameJson(out), -1, "lumis live frame " + std::to_string(out.frame_index)).c_str());
@@ -319,7 +330,7 @@ RunCommand declareLive(CommandOptions& o)
     o.value("--size", "WxH", "device capture size; " + frameSizeLimit(), readFrameSize(a->device_options.width, a->device_options.height));
     o.value("--rate", "HZ", "device frame rate", readPositive(a->device_options.rate_hz, "frame rate"));
     o.group("what is computed");
-    o.text("--scene", a->scene_path, "SCENE.json", "the AR scene: its materials decide what is computed (scene layer)");
+    o.text("--scene", a->scene_path, "SCENE.json", "the scene (a lumis_scene document or an AR scene file): its materials\ndecide what is computed (scene layer)");
     o.value("--uses", "LIST",
             "without a scene: what to compute, from lights,ambient_sh,environment,\nglossy_environment,pose or 'all' "
             "(default lights,ambient_sh)",

@@ -9,7 +9,7 @@
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/core/io/file_io.hpp>
-#include <lumis/scene/ar/ar_scene.hpp>
+#include <lumis/scene/document/document_file.hpp>
 #include <lumis/scene/live/still_frame.hpp>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace lumis::cli {
 namespace {
@@ -36,17 +37,26 @@ constexpr std::array<std::string_view, 4> kImageExtensions = {".png", ".exr", ".
 constexpr std::size_t kMaxMaterialEntriesChecked = 10000;
 
 // Every file the render reads: none may be replaced by what it writes.
-void addSceneInputs(OutputPlan& plan, const ArScene& scene)
+void addSceneInputs(OutputPlan& plan, const SceneDocument& scene)
 {
-    plan.addInput(scene.file, "the input scene");
-    plan.addInput(scene.frame, "the scene's camera frame");
-    plan.addInput(scene.panorama, "the scene's panorama");
-    for (const SceneObject& object : scene.objects)
-        plan.addInput(object.model, "the model of " + object.json_path);
+    const SceneSettings& settings = scene.settings();
+    plan.addInput(scene.file(), "the input scene");
+    for (const auto& [asset, what] : {std::pair{&settings.frame, "the scene's camera frame"},
+                                      std::pair{&settings.panorama, "the scene's panorama"},
+                                      std::pair{&settings.real_mesh, "the scene's real geometry"}})
+        if (!asset->empty())
+            plan.addInput(scene.resolvePath(*asset), what);
+    scene.forEachNode([&](const Node& node) {
+        const std::string who = "node " + std::to_string(node.id) + (node.name.empty() ? "" : " ('" + node.name + "')");
+        if (node.model)
+            plan.addInput(scene.resolvePath(node.model->path), "the model of " + who);
+        if (node.script)
+            plan.addInput(scene.resolvePath(node.script->path), "the script of " + who);
+    });
     // The material library (definitions and shaders).
     std::error_code ec;
     std::size_t seen = 0;
-    for (auto it = std::filesystem::recursive_directory_iterator(scene.materials, ec);
+    for (auto it = std::filesystem::recursive_directory_iterator(scene.materialsFolder(), ec);
          !ec && it != std::filesystem::recursive_directory_iterator() && seen < kMaxMaterialEntriesChecked; it.increment(ec), ++seen)
         if (it->is_regular_file(ec))
             plan.addInput(it->path().string(), "the material file");
@@ -70,7 +80,8 @@ int runRender(const RenderArguments& a)
     }
 
     const char* materials = std::getenv("LUMIS_MATERIALS");
-    const ArScene scene = loadArScene(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
+    // Either format (a lumis_scene document or an AR scene file), as one document.
+    const SceneDocument scene = loadSceneDocument(scene_path, materials ? materials : LUMIS_MATERIALS_DIR);
     OutputPlan plan;
     addSceneInputs(plan, scene);
     plan.addOutput(out, "--out");
@@ -107,7 +118,7 @@ int runRender(const RenderArguments& a)
 RunCommand declareRender(CommandOptions& o)
 {
     auto a = std::make_shared<RenderArguments>();
-    o.positional("SCENE.json", a->scene_path, "the AR scene file (docs/rendering.md)");
+    o.positional("SCENE.json", a->scene_path, "the scene: a lumis_scene document or an AR scene file (docs/scene_document.md)");
     o.text("--out", a->out, "FILE", "the AR frame (.png sRGB, or .exr linear); FILE's name with .json gets the light estimate",
            Given::Required);
     o.value("--size", "WxH",

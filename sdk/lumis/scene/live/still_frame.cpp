@@ -57,6 +57,10 @@ ArRenderResult render(const SceneDocument& document, int width, int height, cons
 {
     checkRenderSize(document.file(), width, height, names);
     const SceneSettings& settings = document.settings();
+    for (const auto& [asset, key] : {std::pair{&settings.frame, "frame"}, std::pair{&settings.panorama, "panorama"}})
+        if (asset->empty())
+            throw Error((document.file().empty() ? std::string("the scene document") : document.file()) + ": no " + key +
+                        " to render from (settings." + key + " is empty)");
     // The frame first: a frame that does not fit the camera is refused before any work.
     const std::string frame_file = document.resolvePath(settings.frame);
     const cv::Mat camera_frame = readLinearImage(frame_file).rgb;
