@@ -262,6 +262,14 @@ TEST_F(DocumentFolder, ADocumentMadeByCommandsSavesAndLoadsTheSame)
     EXPECT_TRUE(loaded.settings() == doc.settings());
     EXPECT_EQ(sceneDocumentJson(loaded), bytes);
     EXPECT_EQ(sceneDocumentJson(doc), sceneDocumentJson(doc)); // no state in writing
+
+    // A kept key set in code must hold JSON text, or saving says which one and writes nothing.
+    Node tagged;
+    tagged.unknown_keys["tool"] = "{not json";
+    stack.execute(std::make_unique<AddNode>(tagged));
+    const std::string e = errorOf([&] { saveSceneDocument(doc, dir.file("new.json")); });
+    EXPECT_TRUE(contains(e, "cannot save the kept key 'tool': its value is not JSON text")) << e;
+    EXPECT_EQ(fileBytes(dir.file("new.json")), bytes);
 }
 
 TEST_F(DocumentFolder, AFailedSaveLeavesTheOldFileByteForByte)

@@ -162,6 +162,7 @@ TEST_F(SceneErrors, IdsParentsAndTheTreeAreChecked)
     const std::string cycle = errorFor(format1(R"({"id": 1}, {"id": 2, "parent": 3}, {"id": 3, "parent": 2})"));
     EXPECT_TRUE(contains(cycle, "$.nodes[1].parent: node 2 is its own ancestor (the parents form a cycle)")) << cycle;
     EXPECT_TRUE(contains(errorFor(format1(R"({"id": 1, "parent": 1})")), "is its own ancestor"));
+    EXPECT_EQ(lumis::loadSceneDocument(write(format1(R"({"id": 3.0})")), kMaterials).nextId(), 4u); // 3.0 is id 3
     EXPECT_TRUE(contains(errorFor(format1(R"({"id": 5})", R"(, "next_id": 5)")),
                          "$.next_id: 5 is not above every node's id (the largest is 5)"));
     const std::string ref = errorFor(format1(R"({"id": 1, "script": {"path": "spin.lua", "properties": {"target": {"node": 9}}}})"));

@@ -44,9 +44,15 @@ json vec3(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 // Kept keys go back as they came (their JSON text), beside the known ones.
 void addUnknown(json& j, const UnknownKeys& keys)
 {
-    for (const auto& [key, text] : keys)
-        if (!j.contains(key))
+    for (const auto& [key, text] : keys) {
+        if (j.contains(key))
+            continue;
+        try {
             j[key] = json::parse(text);
+        } catch (const json::exception&) { // set in code, not read from a file
+            throw Error("cannot save the kept key '" + key.substr(0, 80) + "': its value is not JSON text");
+        }
+    }
 }
 
 class Writer {

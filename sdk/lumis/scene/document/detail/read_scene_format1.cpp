@@ -232,8 +232,11 @@ LoadedScene readSceneFormat1(const SceneJson& in, const json& j)
     // next_id first: script properties may refer to ids handed out before (removed nodes).
     NodeId max_id = 0;
     for (const json& n : nodes)
-        if (n.is_object() && n.contains("id") && n["id"].is_number_unsigned())
-            max_id = std::max<NodeId>(max_id, n["id"].get<NodeId>());
+        if (n.is_object() && n.contains("id") && n["id"].is_number()) {
+            const double id = n["id"].get<double>(); // 3.0 is id 3 too; bad ids fail in readNode
+            if (id >= 1.0 && id <= static_cast<double>(kMaxId))
+                max_id = std::max(max_id, static_cast<NodeId>(id));
+        }
     scene.next_id = max_id + 1;
     if (const json* v = in.optional(j, "next_id")) {
         const NodeId next = static_cast<NodeId>(in.wholeNumber("$.next_id", *v, 1, kMaxId));
