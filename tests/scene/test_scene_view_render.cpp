@@ -3,7 +3,7 @@
 // built fresh from the edited document renders; a material that starts reading the environment
 // brings the cube map stage on the next pipeline frame; a virtual lamp lights the object and,
 // switched off, leaves the frame as it was.
-#include <lumis/core/capture/frame_source.hpp>
+#include <lumis/core/capture/file_sources.hpp>
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>
 #include <lumis/scene/document/commands.hpp>
@@ -22,14 +22,10 @@ const std::string kScene = std::string(LUMIS_SOURCE_DIR) + "/samples/ar_room/sce
 const std::string kMaterials = std::string(LUMIS_SOURCE_DIR) + "/materials";
 constexpr int kWidth = 240, kHeight = 135;
 
-lumis::Frame stillFrame(const cv::Mat& rgb)
+// The sample's panorama as `lumis live` reads a still image.
+lumis::Frame panoramaFrame(const lumis::SceneDocument& document)
 {
-    lumis::Frame f;
-    f.data = rgb;
-    f.format = lumis::PixelFormat::RgbFloat;
-    f.width = rgb.cols;
-    f.height = rgb.rows;
-    return f;
+    return lumis::readImageFrame(document.resolvePath(document.settings().panorama));
 }
 
 // The sample's lights, estimated once (raw detections: no filter).
@@ -37,7 +33,7 @@ const lumis::LightEstimate& sampleEstimate()
 {
     static const lumis::LightEstimate estimate = [] {
         const lumis::SceneDocument document = lumis::loadSceneDocument(kScene, kMaterials);
-        const lumis::Frame pano = stillFrame(lumis::loadPanorama(document.resolvePath(document.settings().panorama)).rgb);
+        const lumis::Frame pano = panoramaFrame(document);
         lumis::FramePipelineOptions options;
         options.filter_lights = false;
         lumis::FramePipeline pipeline(options);
@@ -126,7 +122,7 @@ TEST(LiveArSceneOnADocument, AMaterialThatReadsTheEnvironmentAddsTheCubeMapOnThe
     lumis::SceneDocument document = lumis::loadSceneDocument(kScene, kMaterials);
     lumis::CommandStack stack(document);
     lumis::LiveArScene live(document, kWidth, kHeight);
-    const lumis::Frame pano = stillFrame(lumis::loadPanorama(document.resolvePath(document.settings().panorama)).rgb);
+    const lumis::Frame pano = panoramaFrame(document);
     lumis::FramePipeline pipeline;
     const lumis::FrameOutputs& first = pipeline.process(&pano, nullptr, live.demand(false));
     EXPECT_EQ(first.cube_map, nullptr); // the sample is diffuse: no cube map

@@ -9,6 +9,8 @@
 #include <lumis/scene/nodes/shadowed_scene.hpp>
 #include <lumis/scene/view/detail/scene_view_impl.hpp>
 
+#include <osg/ComputeBoundsVisitor>
+
 #include <algorithm>
 
 namespace lumis {
@@ -23,6 +25,13 @@ constexpr const char* kDefaultMaterial = "lambert"; // models without a material
 const std::set<std::string> kFloorVariant = {"SHADOWS"};
 
 unsigned visibleMask(bool visible) { return visible ? ~0u : 0u; }
+
+osg::BoundingBox boxOf(osg::Node& model)
+{
+    osg::ComputeBoundsVisitor bounds;
+    model.accept(bounds);
+    return bounds.getBoundingBox();
+}
 
 } // namespace
 
@@ -201,6 +210,7 @@ void SceneView::Impl::setModel(const Node& n, ViewNode& view)
                 if (other.model_path == path && other.model) {
                     other.transform->replaceChild(other.model.get(), model.get());
                     other.model = model;
+                    other.model_box = boxOf(*model);
                 }
             dirty = true;
             return;
@@ -217,6 +227,7 @@ void SceneView::Impl::setModel(const Node& n, ViewNode& view)
     }
     view.model = model;
     view.model_path = model ? path : std::string();
+    view.model_box = model ? boxOf(*model) : osg::BoundingBox();
     if (model)
         view.transform->insertChild(0, model.get());
     dirty = true;

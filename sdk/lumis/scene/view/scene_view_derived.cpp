@@ -8,8 +8,6 @@
 #include <lumis/scene/view/detail/scene_view_impl.hpp>
 #include <lumis/scene/view/virtual_lights.hpp>
 
-#include <osg/ComputeBoundsVisitor>
-
 #include <algorithm>
 #include <climits>
 
@@ -63,10 +61,9 @@ void SceneView::Impl::refresh()
             if (m != doc.materials().end()) {
                 const std::set<std::string> inputs = materialInputs(m->second, view_detail::drawnVariant(m->second, used.variant));
                 addInputs(d, inputs);
-                osg::ComputeBoundsVisitor bounds;
-                bounds.pushMatrix(here.world);
-                view->second.model->accept(bounds);
-                const osg::BoundingBox& b = bounds.getBoundingBox();
+                osg::BoundingBox b; // the model's box in the world: its corners moved
+                for (unsigned corner = 0; corner < 8 && view->second.model_box.valid(); ++corner)
+                    b.expandBy(view->second.model_box.corner(corner) * here.world);
                 lit.expandBy(b);
                 if (inputs.count("local_sample") && n.id <= static_cast<NodeId>(INT_MAX)) {
                     LocalSampleRequest request;

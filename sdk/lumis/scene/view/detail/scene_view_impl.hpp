@@ -16,6 +16,7 @@ struct SceneView::Impl {
         osg::ref_ptr<osg::MatrixTransform> transform;
         std::string model_path;  // resolved; empty: no model (or it failed to load)
         osg::ref_ptr<osg::Node> model;
+        osg::BoundingBox model_box; // the model's box in the node's frame (computed when it is set)
         std::optional<MaterialComponent> material; // as the StateSet has it
         std::unique_ptr<LocalProbe> probe;         // when its material reads a local sample
     };
