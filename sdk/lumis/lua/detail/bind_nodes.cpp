@@ -298,7 +298,8 @@ std::vector<LuaFunction> nodeMethods(BindingContext& ctx, const HandleTypes& typ
         return [node, part](LuaCall& call) { pushVector(call, node(call).transform.*part); };
     };
     return {
-        {"id", [node](LuaCall& call) { call.pushInteger(static_cast<std::int64_t>(node(call).id)); }},
+        // The id needs no lookup: a script may still name a removed node (in on_destroy, in a log).
+        {"id", [t](LuaCall& call) { call.pushInteger(static_cast<std::int64_t>(call.handle(1, t->node))); }},
         {"name", [node](LuaCall& call) { call.pushString(node(call).name); }},
         {"exists", [c, t](LuaCall& call) { call.pushBoolean(c->doc().node(call.handle(1, t->node)) != nullptr); }},
         {"parent", [c, t, node](LuaCall& call) { pushNodeOrNil(call, *t, c->doc().node(node(call).parent)); }},
