@@ -15,34 +15,8 @@ using namespace lumis;
 using lumis::test::errorsOf;
 using lumis::test::printed;
 using lumis::test::ScriptScene;
-
-// A rectangle of half-size hx × hy about `centre`, spanned by the unit axes ax, ay (normal ax × ay).
-TrackedPlane rectangle(int id, glm::dvec3 centre, glm::dvec3 ax, glm::dvec3 ay, double hx, double hy, PlaneRole role,
-                       PlaneType type)
-{
-    TrackedPlane t;
-    t.id = id;
-    Plane& p = t.plane;
-    p.normal = glm::cross(ax, ay);
-    p.offset = glm::dot(p.normal, centre);
-    p.centre = centre;
-    p.orientation = glm::dmat3(ax, ay, p.normal);
-    p.extent = {2 * hx, 2 * hy};
-    p.polygon = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
-    for (const glm::dvec2& q : p.polygon)
-        p.polygon_world.push_back(centre + q.x * ax + q.y * ay);
-    p.role = role;
-    p.type = type;
-    return t;
-}
-
-// A 4 m floor at z = 0, a 0.8 m table top at z = 0.75 around (1.5, 1.5), a wall at x = −2.
-std::vector<TrackedPlane> room()
-{
-    return {rectangle(1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, 2, PlaneRole::Floor, PlaneType::HorizontalUp),
-            rectangle(4, {1.5, 1.5, 0.75}, {1, 0, 0}, {0, 1, 0}, 0.4, 0.4, PlaneRole::Table, PlaneType::HorizontalUp),
-            rectangle(6, {-2, 0, 1.25}, {0, 1, 0}, {0, 0, 1}, 2, 1.25, PlaneRole::Wall, PlaneType::Vertical)};
-}
+using lumis::test::downwardCamera;
+using lumis::test::room;
 
 std::string onStart(const std::string& body) { return "return { on_start = function(self)\n" + body + "\nend }\n"; }
 
@@ -160,20 +134,6 @@ TEST(BindPlanes, NoMeshNoHit)
     host.update(0.1);
     ASSERT_EQ(printed(host).size(), 1u) << errorsOf(host);
     EXPECT_EQ(printed(host)[0], "false\tnil");
-}
-
-// 640 × 480, f = 500, 3 m above (0.5, −0.25) looking straight down (image +x = world +X, image +y = world −Y).
-PinholeCamera downwardCamera()
-{
-    PinholeCamera c;
-    c.fx = c.fy = 500;
-    c.cx = 319.5;
-    c.cy = 239.5;
-    c.width = 640;
-    c.height = 480;
-    c.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, -1));
-    c.translation = {-0.5, -0.25, 3}; // −R·C for C = (0.5, −0.25, 3)
-    return c;
 }
 
 TEST(BindPlanes, CameraRaysAndProjection)

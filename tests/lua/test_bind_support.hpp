@@ -5,6 +5,8 @@
 #include <lumis/lua/behaviour_host.hpp>
 #include <lumis/scene/document/commands.hpp>
 
+#include <glm/geometric.hpp>
+
 #include "support/temp_dir.hpp"
 
 #include <chrono>
@@ -103,6 +105,48 @@ public:
     TempDir dir{"lumis_bind_"};
     SceneDocument doc;
 };
+
+// A rectangle of half-size hx × hy about `centre`, spanned by the unit axes ax, ay (normal ax × ay).
+inline TrackedPlane rectangle(int id, glm::dvec3 centre, glm::dvec3 ax, glm::dvec3 ay, double hx, double hy, PlaneRole role,
+                       PlaneType type)
+{
+    TrackedPlane t;
+    t.id = id;
+    Plane& p = t.plane;
+    p.normal = glm::cross(ax, ay);
+    p.offset = glm::dot(p.normal, centre);
+    p.centre = centre;
+    p.orientation = glm::dmat3(ax, ay, p.normal);
+    p.extent = {2 * hx, 2 * hy};
+    p.polygon = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
+    for (const glm::dvec2& q : p.polygon)
+        p.polygon_world.push_back(centre + q.x * ax + q.y * ay);
+    p.role = role;
+    p.type = type;
+    return t;
+}
+
+// A 4 m floor at z = 0, a 0.8 m table top at z = 0.75 around (1.5, 1.5), a wall at x = −2.
+inline std::vector<TrackedPlane> room()
+{
+    return {rectangle(1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, 2, PlaneRole::Floor, PlaneType::HorizontalUp),
+            rectangle(4, {1.5, 1.5, 0.75}, {1, 0, 0}, {0, 1, 0}, 0.4, 0.4, PlaneRole::Table, PlaneType::HorizontalUp),
+            rectangle(6, {-2, 0, 1.25}, {0, 1, 0}, {0, 0, 1}, 2, 1.25, PlaneRole::Wall, PlaneType::Vertical)};
+}
+
+// 640 × 480, f = 500, 3 m above (0.5, −0.25) looking straight down (image +x = world +X, image +y = world −Y).
+inline PinholeCamera downwardCamera()
+{
+    PinholeCamera c;
+    c.fx = c.fy = 500;
+    c.cx = 319.5;
+    c.cy = 239.5;
+    c.width = 640;
+    c.height = 480;
+    c.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, -1));
+    c.translation = {-0.5, -0.25, 3}; // −R·C for C = (0.5, −0.25, 3)
+    return c;
+}
 
 // The text of every info entry (print, log.info) the host logged, in order.
 inline std::vector<std::string> printed(const BehaviourHost& host)
