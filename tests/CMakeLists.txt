@@ -106,6 +106,13 @@ if(LUMIS_BUILD_SCENE)
     endif()
   endforeach()
 endif()
+# The Lua runtime and its sandbox (tests/lua/: hostile scripts, callbacks, properties, reload).
+if(LUMIS_BUILD_SCENE)
+  file(GLOB LUMIS_LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/*.cpp)
+  add_executable(lumis_lua_tests ${LUMIS_LUA_TESTS})
+  target_link_libraries(lumis_lua_tests PRIVATE lumis::lua lumis_test_support GTest::gtest_main lumis_warnings)
+  gtest_discover_tests(lumis_lua_tests DISCOVERY_TIMEOUT 60)
+endif()
 if(LUMIS_BUILD_SCENE)
   add_test(NAME install.embedding_sample COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedding -DDATA=${LUMIS_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_embedding.cmake)

@@ -16,6 +16,7 @@
 #include <lumis/lua/script_properties.hpp>
 
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -44,7 +45,8 @@ public:
     using Push = std::function<void(LuaCall&)>;
     ScriptValue() = default;
     ScriptValue(std::nullptr_t) {}
-    ScriptValue(bool value) : value_(value) {}
+    // Exactly a bool: a lambda or a pointer must not become one.
+    ScriptValue(std::same_as<bool> auto value) : value_(value) {}
     ScriptValue(double value) : value_(value) {}
     ScriptValue(int value) : value_(static_cast<double>(value)) {}
     ScriptValue(const char* value) : value_(std::string(value)) {}

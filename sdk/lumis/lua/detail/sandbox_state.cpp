@@ -65,6 +65,31 @@ void budgetHook(lua_State* L, lua_Debug* ar)
 
 } // namespace
 
+namespace {
+
+// Whether a script may grow the heap by `growth` bytes into one block of `new_size`; charges it.
+bool mayGrow(SandboxState& state, std::size_t growth, std::size_t new_size)
+{
+    if (state.tripped != TripReason::None) {
+        // The callback errors at its next instruction; until then (the error handler's stack, a
+        // C function finishing) the heap may pass the cap by an eighth, never more.
+        return state.memory_used + growth <= state.limits.memory_bytes + state.limits.memory_bytes / 8;
+    }
+    if (new_size > state.limits.max_allocation_bytes || state.memory_used + growth > state.limits.memory_bytes) {
+        trip(state, TripReason::Memory, nullptr);
+        return false;
+    }
+    // Allocation is work the hook does not count: a C loop that builds strings pays here.
+    state.instructions_used += 1 + growth / 64;
+    if (state.instructions_used > state.instruction_limit) {
+        trip(state, TripReason::Instructions, nullptr);
+        return false;
+    }
+    return true;
+}
+
+} // namespace
+
 void* sandboxAllocate(void* ud, void* block, std::size_t old_size, std::size_t new_size) noexcept
 {
     auto& state = *static_cast<SandboxState*>(ud);
@@ -74,21 +99,8 @@ void* sandboxAllocate(void* ud, void* block, std::size_t old_size, std::size_t n
         state.memory_used -= held;
         return nullptr;
     }
-    if (new_size > held && state.enforcing) {
-        if (state.tripped != TripReason::None)
-            return nullptr; // a tripped callback gets nothing more (it errors at its next instruction)
-        const std::size_t growth = new_size - held;
-        if (new_size > state.limits.max_allocation_bytes || state.memory_used + growth > state.limits.memory_bytes) {
-            trip(state, TripReason::Memory, nullptr);
-            return nullptr;
-        }
-        // Allocation is work the hook does not count: a C loop that builds strings pays here.
-        state.instructions_used += 1 + growth / 64;
-        if (state.instructions_used > state.instruction_limit) {
-            trip(state, TripReason::Instructions, nullptr);
-            return nullptr;
-        }
-    }
+    if (new_size > held && state.enforcing && !mayGrow(state, new_size - held, new_size))
+        return nullptr;
     void* resized = std::realloc(block, new_size);
     if (resized != nullptr)
         state.memory_used = state.memory_used - held + new_size;
