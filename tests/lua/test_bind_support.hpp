@@ -18,11 +18,9 @@
 
 namespace lumis::test {
 
-// The repository's scripts/ folder (this file is tests/lua/test_bind_support.hpp).
-inline std::filesystem::path shippedScripts()
-{
-    return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "scripts";
-}
+// The repository (this file is tests/lua/test_bind_support.hpp) and its scripts/ folder.
+inline std::filesystem::path repository() { return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path(); }
+inline std::filesystem::path shippedScripts() { return repository() / "scripts"; }
 
 // "paint": albedo (colour in [0, 1]), roughness (float in [0.05, 1]), glow (bool), offset (vec3 in [-10, 10]).
 inline MaterialLibrary paintLibrary()
