@@ -3,6 +3,10 @@
 
 namespace lumis::cli {
 
+#ifdef LUMIS_HAVE_LUA
+RunCommand declareRun(CommandOptions& options); // run_command.cpp (belongs in command.hpp)
+#endif
+
 namespace {
 constexpr Command kCommands[] = {
     {"lights", "detect the light sources in an equirectangular panorama (EXR, HDR, PNG, JPEG)", declareLights},
@@ -14,6 +18,9 @@ constexpr Command kCommands[] = {
     {"compare", "signed distances, Chamfer and Hausdorff of a mesh against a truth mesh", declareCompare},
 #ifdef LUMIS_HAVE_SCENE
     {"render", "render an AR scene offscreen and write the composite and its light estimate", declareRender},
+#endif
+#ifdef LUMIS_HAVE_LUA
+    {"run", "run a scene's Lua behaviours headless, frame by frame: the script log and, optionally, the frames", declareRun},
 #endif
 };
 } // namespace
