@@ -9,6 +9,7 @@ packages=(
   libopenscenegraph-dev openscenegraph libtinygltf-dev libstb-dev
   libegl-dev libgl1-mesa-dri libegl-mesa0
   libv4l-dev libopenmesh-dev
+  liblua5.4-dev
   clang libclang-rt-14-dev # libFuzzer (-fsanitize=fuzzer) and the sanitizer runtimes for fuzz/
 )
 
