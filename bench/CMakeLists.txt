@@ -34,3 +34,9 @@ target_compile_definitions(geometry_report PRIVATE LUMIS_DATA_DIR="${LUMIS_DATA_
 
 add_executable(bench_surface bench_surface.cpp)
 target_link_libraries(bench_surface PRIVATE lumis::core lumis_test_support benchmark::benchmark lumis_warnings)
+
+# Lua behaviours (BehaviourHost running scripts/spin.lua): only with the scene layer's lumis::lua.
+if(TARGET lumis_lua)
+  add_executable(bench_behaviours bench_behaviours.cpp)
+  target_link_libraries(bench_behaviours PRIVATE lumis::lua lumis_test_support benchmark::benchmark lumis_warnings)
+endif()
