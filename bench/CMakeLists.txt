@@ -39,4 +39,6 @@ target_link_libraries(bench_surface PRIVATE lumis::core lumis_test_support bench
 if(TARGET lumis_lua)
   add_executable(bench_behaviours bench_behaviours.cpp)
   target_link_libraries(bench_behaviours PRIVATE lumis::lua lumis_test_support benchmark::benchmark lumis_warnings)
+  add_executable(bench_lua bench_lua.cpp)
+  target_link_libraries(bench_lua PRIVATE lumis::lua lumis_test_support benchmark::benchmark lumis_warnings)
 endif()
