@@ -127,3 +127,19 @@ if(LUMIS_PYTHON3)
   add_test(NAME api.public_headers COMMAND ${LUMIS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/api/check_public_headers.py ${PROJECT_SOURCE_DIR})
   add_test(NAME docs.links COMMAND ${LUMIS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_doc_links.py ${PROJECT_SOURCE_DIR})
 endif()
+
+# docs/scripting.md's examples (BIND), compiled and run.
+if(LUMIS_BUILD_SCENE)
+  add_executable(scripting_callbacks ${PROJECT_SOURCE_DIR}/docs/snippets/scripting_callbacks.cpp)
+  target_link_libraries(scripting_callbacks PRIVATE lumis::lua lumis_warnings)
+  add_test(NAME docs.scripting_callbacks COMMAND scripting_callbacks ${CMAKE_CURRENT_BINARY_DIR}/scripting_callbacks_scene)
+  set_tests_properties(docs.scripting_callbacks PROPERTIES PASS_REGULAR_EXPRESSION
+    "start\tlamp\tspeed\t45.0.*lights\t1\tmain\t1\televation\t60.0.*light on\t1.*pointer\tdown\t320.0\t240.0.*reloaded; turned so far\t3.0.*rotation 7.50 degrees.*destroyed after turning\t7.5.*0 errors; last frame: 1 callbacks")
+  add_executable(scripting_embedding ${PROJECT_SOURCE_DIR}/docs/snippets/scripting_embedding.cpp)
+  target_link_libraries(scripting_embedding PRIVATE lumis::lua lumis_warnings)
+  # samples/scripted_room for 90 frames (3 s): the torus spun 120°, the ball on the floor 0.15 up.
+  add_test(NAME docs.scripting_embedding COMMAND scripting_embedding ${PROJECT_SOURCE_DIR}/samples/scripted_room/scene.json
+           ${PROJECT_SOURCE_DIR}/materials 90)
+  set_tests_properties(docs.scripting_embedding PROPERTIES PASS_REGULAR_EXPRESSION
+    "turntable  position \\(0.35, 0.45, 0.20\\) rotation \\(60.0, 0.0, 120.0\\).*ball       position \\(0.65, 0.15, 0.15\\).*0 errors")
+endif()
