@@ -65,7 +65,7 @@ public:
     // What the materials of the drawn models (visible, with a model) and the floor read: lights,
     // ambient SH, environment, glossy environment, and a local sample per model whose material
     // reads one (object_id = the node id, its box in world space). No pose, no AR frame.
-    PipelineDemand demand() const;
+    const PipelineDemand& demand() const;
     // The document's enabled virtual lights of visible nodes as rig lights (virtual_lights.hpp),
     // strongest first, seen from the centre of the drawn models' box.
     const std::vector<Light>& virtualLights() const;

@@ -113,7 +113,7 @@ void SceneView::Impl::refresh()
     ++lights_version;
 }
 
-PipelineDemand SceneView::demand() const
+const PipelineDemand& SceneView::demand() const
 {
     impl_->refresh();
     return impl_->demand;
