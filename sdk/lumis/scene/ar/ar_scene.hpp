@@ -54,10 +54,13 @@ struct ArSceneLoadOptions {
     bool allow_assets_outside_scene_folder = false;
 };
 
-// Reads and checks a scene file. Throws lumis::Error naming the file and the JSON path for
-// anything wrong: not a regular file, over the limits above, invalid JSON, a missing or
-// mistyped value, an unknown key (with the nearest known one), an asset that is missing, not a
-// regular file, or outside the scene's folder.
+// Reads and checks a scene file, through loadSceneDocument (document/document_file.hpp: one
+// reader of the format, whose limits are the ones above). Throws lumis::Error naming the file and
+// the JSON path for anything wrong: not a regular file, over the limits above, invalid JSON, a
+// missing or mistyped value, an unknown key (with the nearest known one), an asset that is
+// missing, not a regular file, or outside the scene's folder, a material, variant or parameter
+// the library does not have; and, for a "lumis_scene" document, anything this flat list cannot
+// hold (a hierarchy, a node without a model, uneven scale, a light, a script).
 ArScene loadArScene(const std::string& path, const std::string& default_materials, const ArSceneLoadOptions& options = {});
 
 } // namespace lumis
