@@ -97,7 +97,14 @@ TEST(DocumentFile, EverySampleSceneRoundTripsByteForByte)
         lumis::test::TempDir dir("lumis_document_");
         const std::string legacy = copyOfSample(sample, dir).string();
         const SceneDocument first = loadSceneDocument(legacy, kMaterials);
-        expectSameAsArScene(first, loadArScene(legacy, kMaterials));
+        // An ArScene holds models and materials only: a scene with scripts, lights or a hierarchy
+        // (samples/scripted_room) is compared with itself across the round trip alone.
+        bool ar_scene_can_hold_it = true;
+        first.forEachNode([&](const Node& n) {
+            ar_scene_can_hold_it = ar_scene_can_hold_it && !n.script && !n.light && n.parent == kNoNode;
+        });
+        if (ar_scene_can_hold_it)
+            expectSameAsArScene(first, loadArScene(legacy, kMaterials));
 
         const std::string saved = dir.file("saved.json");
         saveSceneDocument(first, saved);
@@ -108,7 +115,8 @@ TEST(DocumentFile, EverySampleSceneRoundTripsByteForByte)
         ASSERT_EQ(second.nodeCount(), first.nodeCount());
         first.forEachNode([&](const Node& n) { EXPECT_EQ(*second.node(n.id), n) << n.name; });
         EXPECT_EQ(second.nextId(), first.nextId());
-        expectSameAsArScene(second, loadArScene(legacy, kMaterials));
+        if (ar_scene_can_hold_it)
+            expectSameAsArScene(second, loadArScene(legacy, kMaterials));
 
         saveSceneDocument(second, dir.file("saved_again.json"));
         EXPECT_EQ(fileBytes(dir.file("saved_again.json")), bytes);
