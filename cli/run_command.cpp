@@ -80,7 +80,8 @@ int runRun(const RunArguments& a)
     const std::string scene_frame = settings.frame.empty() ? std::string() : document.resolvePath(settings.frame);
     const std::string scene_panorama = settings.panorama.empty() ? std::string() : document.resolvePath(settings.panorama);
     if (a.pano_video.empty() && scene_panorama.empty())
-        std::fprintf(stderr, "lumis run: %s names no panorama and no --pano-video was given: the scripts see no light estimate\n",
+        std::fprintf(stderr,
+                     "lumis run: %s names no panorama and no --pano-video was given: the scripts see no light estimate\n",
                      a.scene_path.c_str());
 
     // The frames written are checked before the first one: a folder that can hold them, and no
@@ -90,7 +91,8 @@ int runRun(const RunArguments& a)
     cv::Mat camera_frame;
     if (!a.render_out.empty()) {
         if (scene_frame.empty())
-            throw Error(a.scene_path + ": --render-out draws over the scene's camera frame, and the scene names none (settings.frame)");
+            throw Error(a.scene_path +
+                        ": --render-out draws over the scene's camera frame, and the scene names none (settings.frame)");
         std::error_code ec;
         std::filesystem::create_directories(a.render_out, ec);
         if (ec)
@@ -178,7 +180,8 @@ int runRun(const RunArguments& a)
     std::fprintf(stderr,
                  "lumis run: %d frames of %.4g s in %.0f ms: %d behaviours (%d paused), %lld callbacks, %.3f ms in Lua "
                  "(%.3f ms per frame), %zu errors\n",
-                 ran, a.dt, msSince(start), last.instances, last.paused, callbacks, lua_ms, ran > 0 ? lua_ms / ran : 0.0, errors);
+                 ran, a.dt, msSince(start), last.instances, last.paused, callbacks, lua_ms,
+                 ran > 0 ? lua_ms / ran : 0.0, errors);
     if (errors > 0) {
         std::fprintf(stderr, "lumis run: %zu script error%s (above)\n", errors, errors == 1 ? "" : "s");
         return 1;
@@ -192,10 +195,10 @@ RunCommand declareRun(CommandOptions& o)
 {
     auto a = std::make_shared<RunArguments>();
     o.positional("SCENE", a->scene_path, "the scene file (format 1, or an AR scene file)");
-    o.value("--frames", "N",
-            "frames to run (default: the --pano-video's length, else " + std::to_string(kStillFrames) + ")",
+    o.value("--frames", "N", "frames to run (default: the --pano-video's length, else " + std::to_string(kStillFrames) + ")",
             readWhole(a->frames, 1, 1000000000, "needs a whole number of frames >= 1"));
-    o.value("--dt", "S", "seconds between frames, the dt every on_update gets (default 1/30)", readPositive(a->dt, "time step in seconds"));
+    o.value("--dt", "S", "seconds between frames, the dt every on_update gets (default 1/30)",
+            readPositive(a->dt, "time step in seconds"));
     o.text("--pano-video", a->pano_video, "PATH",
            "run the live pipeline on this 360° recording (a video, an image sequence or an image)\n"
            "instead of one still estimate of the scene's panorama");

@@ -71,8 +71,8 @@ TEST(BehaviourHost, StartOnceThenUpdateEveryFrameInDocumentOrder)
     const BehaviourFrameStats first = host.update(0.5);
     const BehaviourFrameStats second = host.update(0.25);
     ASSERT_EQ(host.errors().size(), 0u) << errorsOf(host);
-    EXPECT_EQ(printed(host), (std::vector<std::string>{"start\ta", "start\tb", "update\t0.5", "update\t0.5", "update\t0.25",
-                                                       "update\t0.25"}));
+    EXPECT_EQ(printed(host), (std::vector<std::string>{"start\ta", "start\tb", "update\t0.5", "update\t0.5",
+                                                       "update\t0.25", "update\t0.25"}));
     EXPECT_EQ(first.callbacks, 4);
     EXPECT_EQ(second.callbacks, 2);
     EXPECT_EQ(second.instances, 2);
@@ -99,12 +99,11 @@ TEST(BehaviourHost, LightsChangedWhenLightsComeGoOrMove)
     using Lines = std::vector<std::string>;
     EXPECT_EQ(step(std::nullopt), Lines{}); // no estimate yet
     EXPECT_EQ(step(estimateOf({lightAt(1, 30, 40)}, 10)), (Lines{"lights\t1\t10.0", "light_on\t1"}));
-    EXPECT_EQ(step(estimateOf({lightAt(1, 30, 40)}, 10)), Lines{});    // the same
+    EXPECT_EQ(step(estimateOf({lightAt(1, 30, 40)}, 10)), Lines{});     // the same
     EXPECT_EQ(step(estimateOf({lightAt(1, 31.5, 40)}, 10.5)), Lines{}); // moved 1.1°, 5 % brighter: below the thresholds
     EXPECT_EQ(step(estimateOf({lightAt(1, 33, 40)}, 10.5)), (Lines{"lights\t1\t10.5"})); // 2.3° from what scripts saw
     EXPECT_EQ(step(estimateOf({lightAt(1, 33, 40)}, 12)), (Lines{"lights\t1\t12.0"}));   // 14 % brighter
-    EXPECT_EQ(step(estimateOf({lightAt(1, 33, 40), lightAt(2, -90, 10)}, 12)),
-              (Lines{"lights\t2\t12.0", "light_on\t2"}));
+    EXPECT_EQ(step(estimateOf({lightAt(1, 33, 40), lightAt(2, -90, 10)}, 12)), (Lines{"lights\t2\t12.0", "light_on\t2"}));
     EXPECT_EQ(step(estimateOf({lightAt(2, -90, 10)}, 12)), (Lines{"lights\t1\t12.0", "light_off\t1"}));
     EXPECT_EQ(step(std::nullopt), Lines{}); // no new estimate: nothing
     ASSERT_EQ(host.errors().size(), 0u) << errorsOf(host);
@@ -144,9 +143,9 @@ TEST(BehaviourHost, PointerKeyAndPlaneEvents)
     table.plane.role = PlaneRole::Table;
     host.setPlanes({floor, table});
     const BehaviourFrameStats stats = host.update(0.1);
-    EXPECT_EQ(since(host, before), (std::vector<std::string>{"plane_found\t3\tfloor", "plane_found\t5\ttable",
-                                                             "pointer\tdown\t10.0\t20.0\t1", "pointer\tmove\t11.5\t21.0\t0",
-                                                             "key\tup\tspace", "update\t0.1"}));
+    EXPECT_EQ(since(host, before),
+              (std::vector<std::string>{"plane_found\t3\tfloor", "plane_found\t5\ttable", "pointer\tdown\t10.0\t20.0\t1",
+                                        "pointer\tmove\t11.5\t21.0\t0", "key\tup\tspace", "update\t0.1"}));
     EXPECT_EQ(stats.events, 5);
     before = printed(host).size();
     host.setPlanes({table});
@@ -175,8 +174,8 @@ TEST(BehaviourHost, DestroyWhenTheNodeOrTheScriptGoes)
     s.doc.apply(detach);
     host->update(0.1);
     // The subtree goes children first (the nodes are already gone); a detached node stays.
-    EXPECT_EQ(since(*host, before), (std::vector<std::string>{"destroy\tchild\tfalse", "destroy\tparent\tfalse",
-                                                              "destroy\tdetached\ttrue"}));
+    EXPECT_EQ(since(*host, before),
+              (std::vector<std::string>{"destroy\tchild\tfalse", "destroy\tparent\tfalse", "destroy\tdetached\ttrue"}));
     EXPECT_FALSE(host->instanceOf(detached));
     EXPECT_TRUE(host->instanceOf(kept));
     // Undo of the removal brings the nodes back: their behaviours start again.
@@ -195,7 +194,8 @@ TEST(BehaviourHost, DestroyWhenTheNodeOrTheScriptGoes)
 TEST(BehaviourHost, AttachingAndChangingScriptsAtRunTime)
 {
     ScriptScene s;
-    const std::string one = s.write("one.lua", "return { on_start = function(self) print('one') end, on_destroy = function(self) print('one gone') end }");
+    const std::string one = s.write(
+        "one.lua", "return { on_start = function(self) print('one') end, on_destroy = function(self) print('one gone') end }");
     const std::string two = s.write("two.lua", "return { on_start = function(self) print('two') end }");
     const NodeId node = s.add("n");
     BehaviourHost host(s.doc);

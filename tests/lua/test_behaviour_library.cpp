@@ -56,7 +56,7 @@ TEST(ScriptLibrary, SpinTurnsAboutZAtItsSpeed)
     EXPECT_EQ(s.node(forward).transform.rotation_deg.x, 5.0);
     EXPECT_EQ(s.node(forward).transform.position, glm::dvec3(1, 2, 3));
     EXPECT_NEAR(s.node(backward).transform.rotation_deg.z, 280.0, kTolerance); // 10 − 90 wraps
-    EXPECT_NEAR(s.node(standard).transform.rotation_deg.z, 45.0, kTolerance); // the declared default
+    EXPECT_NEAR(s.node(standard).transform.rotation_deg.z, 45.0, kTolerance);  // the declared default
 }
 
 Light lightFrom(int id, double azimuth_deg, double elevation_deg, double irradiance)

@@ -66,7 +66,8 @@ TEST(BehaviourReload, ASyntaxErrorKeepsTheOldVersionRunning)
 TEST(BehaviourReload, AReloadUnpausesAFailedBehaviour)
 {
     ScriptScene s;
-    const std::string script = s.write("fails.lua", "return { on_update = function(self) self.tries = (self.tries or 0) + 1; error('no') end }");
+    const std::string script =
+        s.write("fails.lua", "return { on_update = function(self) self.tries = (self.tries or 0) + 1; error('no') end }");
     const NodeId node = s.add("a", script);
     BehaviourHost host(s.doc);
     host.update(0.1);

@@ -50,7 +50,7 @@ TEST(BehaviourScene, PlanesOfTheRealMeshBesideTheFloor)
 {
     ScriptScene s;
     Mesh mesh;
-    addGrid(mesh, -2, -2, 4, 0.0, 40);   // the floor again: not a second floor
+    addGrid(mesh, -2, -2, 4, 0.0, 40);     // the floor again: not a second floor
     addGrid(mesh, 0.5, 0.5, 0.8, 0.7, 25); // a table top
     const std::vector<TrackedPlane> planes = scenePlanes(s.doc, &mesh);
     ASSERT_EQ(planes.size(), 2u);
@@ -63,7 +63,8 @@ TEST(BehaviourScene, PlanesOfTheRealMeshBesideTheFloor)
 TEST(BehaviourScene, TheScriptedRoomSample)
 {
     const std::filesystem::path root = lumis::test::repository();
-    SceneDocument doc = loadSceneDocument((root / "samples/scripted_room/scene.json").string(), (root / "materials").string());
+    SceneDocument doc = loadSceneDocument((root / "samples/scripted_room/scene.json").string(),
+                                          (root / "materials").string());
     const std::optional<LightEstimate> estimate = stillEstimate(doc);
     ASSERT_TRUE(estimate);
     ASSERT_FALSE(estimate->lights.empty()); // the warm lamp

@@ -43,7 +43,8 @@ LightEstimate twoLamps()
     e.timestamp_s = 1.25;
     // An ambient SH with a non-trivial band 1 and 2 so the evaluation checks the whole series.
     for (int k = 0; k < 9; ++k)
-        e.ambient_sh.coefficients[static_cast<std::size_t>(k)] = glm::dvec3(0.3 - 0.02 * k, 0.2 + 0.01 * k, 0.1 + 0.03 * (k % 3));
+        e.ambient_sh.coefficients[static_cast<std::size_t>(k)] = glm::dvec3(0.3 - 0.02 * k, 0.2 + 0.01 * k,
+                                                                            0.1 + 0.03 * (k % 3));
     e.sh = e.ambient_sh;
     e.sh.coefficients[0] += glm::dvec3(1.0);
     return e;
@@ -127,8 +128,7 @@ TEST(BindEstimate, ShIrradianceEvaluatesTheAmbientSh)
     EXPECT_EQ(lines[5], format("%.12g %.12g %.12g", radiance.r, radiance.g, radiance.b));
     // A zero normal is the script's error.
     ASSERT_EQ(host.errors().size(), 1u);
-    EXPECT_NE(host.errors()[0].text.find("bad argument #2 to 'sh:irradiance' (a non-zero direction expected)"),
-              std::string::npos)
+    EXPECT_NE(host.errors()[0].text.find("bad argument #2 to 'sh:irradiance' (a non-zero direction expected)"), std::string::npos)
         << errorsOf(host);
 }
 

@@ -107,7 +107,8 @@ TEST(BindNodes, BadTransformsAreTheScriptsErrors)
     ASSERT_EQ(host.errors().size(), 2u) << errors;
     EXPECT_NE(errors.find("flat.lua:3: error: node:set_scale:"), std::string::npos) << errors;
     EXPECT_NE(errors.find("scale"), std::string::npos) << errors;
-    EXPECT_NE(errors.find("nan.lua:3: error: bad argument #2 to 'node:set_position' (a vector {x, y, z}"), std::string::npos) << errors;
+    EXPECT_NE(errors.find("nan.lua:3: error: bad argument #2 to 'node:set_position' (a vector {x, y, z}"), std::string::npos)
+        << errors;
     EXPECT_TRUE(host.paused(bad_scale));
     EXPECT_TRUE(host.paused(bad_vector));
     EXPECT_FALSE(host.paused(fine));
@@ -159,7 +160,9 @@ TEST(BindNodes, MaterialErrorsNameTheParameterAndTheRange)
     const NodeId unknown = script("unknown", "node:material():set('albdo', 0.5)");
     const NodeId range = script("range", "node:material():set('roughness', 2)");
     const NodeId type = script("type", "node:material():set('glow', 1)");
-    const NodeId none = s.add("none", s.write("none.lua", onStart("print(node:material()); nodes.find('range'):material():get('nope')")));
+    const NodeId none = s.add("none",
+                              s.write("none.lua",
+                                      onStart("print(node:material()); nodes.find('range'):material():get('nope')")));
     BehaviourHost host(s.doc);
     host.update(0.1);
     const std::string errors = errorsOf(host);
@@ -220,7 +223,8 @@ TEST(BindNodes, BadLightFieldsAreRefused)
     host.update(0.1);
     const std::string errors = errorsOf(host);
     ASSERT_EQ(host.errors().size(), 3u) << errors;
-    EXPECT_NE(errors.find("field 'kind' must be \"point\", \"spot\" or \"directional\", got \"laser\""), std::string::npos) << errors;
+    EXPECT_NE(errors.find("field 'kind' must be \"point\", \"spot\" or \"directional\", got \"laser\""), std::string::npos)
+        << errors;
     EXPECT_NE(errors.find("negative.lua:3: error: node:set_light: "), std::string::npos) << errors;
     EXPECT_NE(errors.find("intensity"), std::string::npos) << errors;
     EXPECT_NE(errors.find("field 'enabled' must be a boolean"), std::string::npos) << errors;
@@ -276,7 +280,8 @@ TEST(BindNodes, SelfOutsideACallbackAndWrongHandleTypes)
     const std::string errors = errorsOf(host);
     ASSERT_EQ(host.errors().size(), 2u) << errors;
     EXPECT_NE(errors.find("bad argument #1 to 'node:name' (node expected, got number)"), std::string::npos) << errors;
-    EXPECT_NE(errors.find("swap.lua:3: error: bad argument #1 to 'material:get' (material expected"), std::string::npos) << errors;
+    EXPECT_NE(errors.find("swap.lua:3: error: bad argument #1 to 'material:get' (material expected"), std::string::npos)
+        << errors;
 }
 
 } // namespace

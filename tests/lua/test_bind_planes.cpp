@@ -12,11 +12,11 @@
 namespace {
 
 using namespace lumis;
+using lumis::test::downwardCamera;
 using lumis::test::errorsOf;
 using lumis::test::printed;
-using lumis::test::ScriptScene;
-using lumis::test::downwardCamera;
 using lumis::test::room;
+using lumis::test::ScriptScene;
 
 std::string onStart(const std::string& body) { return "return { on_start = function(self)\n" + body + "\nend }\n"; }
 
@@ -91,10 +91,10 @@ TEST(BindPlanes, RaycastHitsTheNearestPolygon)
     ASSERT_EQ(lines.size(), 8u);
     EXPECT_EQ(lines[0], "1\t2.0\t0.0\t0.0\t0.0\t1.0");
     EXPECT_EQ(lines[1], "4\t1.25\t1.5\t1.5\t0.75\t1.0");
-    EXPECT_EQ(lines[2], "miss"); // beyond the floor's polygon
+    EXPECT_EQ(lines[2], "miss");                         // beyond the floor's polygon
     EXPECT_EQ(lines[3], "4\t0.25\t5.0\t0.0\t0.75\t1.0"); // unbounded, the table top is first
-    EXPECT_EQ(lines[4], "miss"); // along the floor, away from the wall
-    EXPECT_EQ(lines[5], "1\t1.0\t0.5\t0.0\t0.0\t-1.0"); // from below: the normal faces the ray
+    EXPECT_EQ(lines[4], "miss");                         // along the floor, away from the wall
+    EXPECT_EQ(lines[5], "1\t1.0\t0.5\t0.0\t0.0\t-1.0");  // from below: the normal faces the ray
     EXPECT_EQ(lines[6], "6\t2.0\t-2.0\t0.0\t1.0\t0.0");
     EXPECT_EQ(lines[7], "miss");
 }
@@ -176,15 +176,15 @@ TEST(BindPlanes, NoCameraIsAClearError)
     BehaviourHost host(s.doc);
     host.update(0.1);
     ASSERT_EQ(host.errors().size(), 1u);
-    EXPECT_NE(host.errors()[0].text.find("camera.ray: the scene has no AR camera (its settings give no intrinsics)"),
-              std::string::npos)
+    EXPECT_NE(host.errors()[0].text.find("camera.ray: the scene has no AR camera (its settings give no intrinsics)"), std::string::npos)
         << errorsOf(host);
 }
 
 TEST(BindTime, NowDtAndFrame)
 {
     ScriptScene s;
-    s.add("clock", s.write("clock.lua", "return { on_update = function(self, dt) print(time.frame(), time.now(), time.dt(), dt) end }"));
+    s.add("clock", s.write("clock.lua",
+                           "return { on_update = function(self, dt) print(time.frame(), time.now(), time.dt(), dt) end }"));
     BehaviourHost host(s.doc);
     host.update(0.5);
     host.update(0.25);

@@ -19,7 +19,10 @@
 namespace lumis::test {
 
 // The repository (this file is tests/lua/test_bind_support.hpp) and its scripts/ folder.
-inline std::filesystem::path repository() { return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path(); }
+inline std::filesystem::path repository()
+{
+    return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+}
 inline std::filesystem::path shippedScripts() { return repository() / "scripts"; }
 
 // "paint": albedo (colour in [0, 1]), roughness (float in [0.05, 1]), glow (bool), offset (vec3 in [-10, 10]).
@@ -105,8 +108,8 @@ public:
 };
 
 // A rectangle of half-size hx × hy about `centre`, spanned by the unit axes ax, ay (normal ax × ay).
-inline TrackedPlane rectangle(int id, glm::dvec3 centre, glm::dvec3 ax, glm::dvec3 ay, double hx, double hy, PlaneRole role,
-                       PlaneType type)
+inline TrackedPlane rectangle(int id, glm::dvec3 centre, glm::dvec3 ax, glm::dvec3 ay, double hx, double hy,
+                              PlaneRole role, PlaneType type)
 {
     TrackedPlane t;
     t.id = id;

@@ -48,7 +48,10 @@ void pushEvent(LuaCall& call, const BehaviourEvent& event)
     field(call, "type", behaviourEventTypeName(event.type));
     switch (event.type) {
     case BehaviourEventType::Pointer:
-        field(call, "kind", event.pointer == PointerKind::Down ? "down" : event.pointer == PointerKind::Move ? "move" : "up");
+        field(call, "kind",
+              event.pointer == PointerKind::Down   ? "down"
+              : event.pointer == PointerKind::Move ? "move"
+                                                   : "up");
         field(call, "x", event.x);
         field(call, "y", event.y);
         integerField(call, "button", event.button);

@@ -44,7 +44,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+double msSince(Clock::time_point start)
+{
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 } // namespace
 
@@ -106,18 +109,22 @@ struct BehaviourHost::Impl {
         if (options.max_log_entries == 0)
             return;
         if (entries.size() >= options.max_log_entries)
-            entries.erase(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(entries.size() - options.max_log_entries + 1));
+            entries.erase(entries.begin(),
+                          entries.begin() + static_cast<std::ptrdiff_t>(entries.size() - options.max_log_entries + 1));
         entries.push_back(std::move(entry));
     }
 
     void scriptError(const ScriptError& error, NodeId node)
     {
         write({BehaviourLogLevel::Error, error.file, error.line, node,
-               error.message + (error.callback.empty() ? std::string() : " (in " + error.callback + ")"), error.traceback,
-               frame});
+               error.message + (error.callback.empty() ? std::string() : " (in " + error.callback + ")"),
+               error.traceback, frame});
     }
 
-    void hostError(NodeId node, const std::string& text) { write({BehaviourLogLevel::Error, {}, 0, node, text, {}, frame}); }
+    void hostError(NodeId node, const std::string& text)
+    {
+        write({BehaviourLogLevel::Error, {}, 0, node, text, {}, frame});
+    }
 
     // ---- Scripts and instances
 
@@ -218,7 +225,8 @@ struct BehaviourHost::Impl {
                 if (d.name == name)
                     value = d.default_value;
         if (!value) {
-            hostError(b.node, "node " + std::to_string(b.node) + " script '" + b.path + "' declares no property '" + name + "'");
+            hostError(b.node,
+                      "node " + std::to_string(b.node) + " script '" + b.path + "' declares no property '" + name + "'");
             return;
         }
         try {
@@ -331,8 +339,8 @@ struct BehaviourHost::Impl {
             context.estimate = std::move(pending_estimate);
             context.has_estimate = true;
             estimate_pending = false;
-            lights_due = !reported || lua_detail::lightsChanged(reported_estimate, context.estimate, options.light_moved_deg,
-                                                                options.irradiance_change);
+            lights_due = !reported || lua_detail::lightsChanged(reported_estimate, context.estimate,
+                                                                options.light_moved_deg, options.irradiance_change);
         }
         if (planes_pending) {
             lua_detail::appendPlaneEvents(context.planes, pending_planes, frame_events);
@@ -354,7 +362,8 @@ struct BehaviourHost::Impl {
         if (lights_due) {
             reported_estimate = context.estimate;
             reported = true;
-            const ScriptValue estimate(ScriptValue::Push([this](LuaCall& c) { lua_detail::pushEstimate(c, context, types); }));
+            const ScriptValue estimate(
+                ScriptValue::Push([this](LuaCall& c) { lua_detail::pushEstimate(c, context, types); }));
             for (Behaviour* b : list)
                 call(*b, ScriptCallback::LightsChanged, std::span<const ScriptValue>(&estimate, 1));
         }
@@ -384,7 +393,7 @@ struct BehaviourHost::Impl {
     lua_detail::HandleTypes types;
     LuaRuntime runtime;
     int subscription = 0;
-    std::vector<Change> changes; // from the document since the last frame
+    std::vector<Change> changes;             // from the document since the last frame
     std::map<std::string, ScriptId> scripts; // by resolved file: nodes sharing a file share its chunk
     std::map<NodeId, Behaviour> behaviours;
 

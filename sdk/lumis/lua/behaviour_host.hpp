@@ -29,8 +29,8 @@
 
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,9 +59,9 @@ struct BehaviourLogEntry {
     BehaviourLogLevel level = BehaviourLogLevel::Info;
     std::string file; // the script, as given to the runtime (empty for the host's own entries)
     int line = 0;
-    NodeId node = kNoNode;  // the node whose behaviour wrote it, kNoNode for the host's
+    NodeId node = kNoNode; // the node whose behaviour wrote it, kNoNode for the host's
     std::string text;
-    std::string traceback;  // for script errors, when there was one
+    std::string traceback; // for script errors, when there was one
     long long frame = 0;
 
     // "file:line: warning: text (node 3)", one line (no level for info).
@@ -70,14 +70,14 @@ struct BehaviourLogEntry {
 
 struct BehaviourFrameStats {
     long long frame = 0;
-    int instances = 0;          // behaviours alive
-    int paused = 0;             // of them, paused after an error
-    int callbacks = 0;          // callbacks that ran this frame (defined and not paused)
-    int errors = 0;             // failures this frame (callbacks, loads, reloads, properties)
-    int events = 0;             // events delivered (each to every instance counts once)
-    int reloaded = 0;           // scripts reloaded this frame
-    double lua_ms = 0.0;        // time inside the runtime's callbacks
-    double total_ms = 0.0;      // the whole update
+    int instances = 0;     // behaviours alive
+    int paused = 0;        // of them, paused after an error
+    int callbacks = 0;     // callbacks that ran this frame (defined and not paused)
+    int errors = 0;        // failures this frame (callbacks, loads, reloads, properties)
+    int events = 0;        // events delivered (each to every instance counts once)
+    int reloaded = 0;      // scripts reloaded this frame
+    double lua_ms = 0.0;   // time inside the runtime's callbacks
+    double total_ms = 0.0; // the whole update
 };
 
 class BehaviourHost {

@@ -83,22 +83,23 @@ void registerEstimateBindings(LuaRuntime& runtime, BindingContext& context, Hand
     BindingContext* c = &context;
     HandleTypes* t = &types;
     types.sh = runtime.registerHandleType(
-        "sh", {
-                  {"irradiance",
-                   [c, t](LuaCall& call) { pushColour(call, shIrradiance(shOf(*c, call, t->sh), unitArgument(call, 2))); }},
-                  {"radiance",
-                   [c, t](LuaCall& call) { pushColour(call, shRadiance(shOf(*c, call, t->sh), unitArgument(call, 2))); }},
-              });
+        "sh",
+        {
+            {"irradiance",
+             [c, t](LuaCall& call) { pushColour(call, shIrradiance(shOf(*c, call, t->sh), unitArgument(call, 2))); }},
+            {"radiance",
+             [c, t](LuaCall& call) { pushColour(call, shRadiance(shOf(*c, call, t->sh), unitArgument(call, 2))); }},
+        });
     runtime.registerLibrary(
-        "estimate", {
-                        {"get", [c, t](LuaCall& call) { pushEstimate(call, *c, *t); }},
-                        {"lights", [c](LuaCall& call) { pushLights(call, c->estimate.lights); }},
-                        {"main_light", [c](LuaCall& call) { pushMainLight(call, c->estimate); }},
-                        {"total_irradiance", [c](LuaCall& call) { call.pushNumber(c->estimate.total_irradiance); }},
-                        {"ready",
-                         [c](LuaCall& call) { call.pushBoolean(c->has_estimate && c->estimate.state == EstimateState::Ok); }},
-                        {"sh", [t](LuaCall& call) { call.pushHandle(t->sh, kAmbientSh); }},
-                    });
+        "estimate",
+        {
+            {"get", [c, t](LuaCall& call) { pushEstimate(call, *c, *t); }},
+            {"lights", [c](LuaCall& call) { pushLights(call, c->estimate.lights); }},
+            {"main_light", [c](LuaCall& call) { pushMainLight(call, c->estimate); }},
+            {"total_irradiance", [c](LuaCall& call) { call.pushNumber(c->estimate.total_irradiance); }},
+            {"ready", [c](LuaCall& call) { call.pushBoolean(c->has_estimate && c->estimate.state == EstimateState::Ok); }},
+            {"sh", [t](LuaCall& call) { call.pushHandle(t->sh, kAmbientSh); }},
+        });
 }
 
 } // namespace lumis::lua_detail

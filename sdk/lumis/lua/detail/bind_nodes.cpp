@@ -155,7 +155,8 @@ VirtualLightComponent updatedLight(const LuaCall& call, VirtualLightComponent li
         else if (*kind == "directional")
             light.kind = VirtualLightKind::Directional;
         else
-            call.argumentError(2, "field 'kind' must be \"point\", \"spot\" or \"directional\", got \"" + kind->substr(0, 40) + "\"");
+            call.argumentError(2, "field 'kind' must be \"point\", \"spot\" or \"directional\", got \"" +
+                                      kind->substr(0, 40) + "\"");
     }
     if (enabled)
         light.enabled = *enabled;
@@ -202,8 +203,8 @@ const MaterialDefinition& materialOf(const BindingContext& ctx, const LuaCall& c
         throw Error(call.functionName() + ": " + describeNode(node.id, node.name) + " has no material");
     const auto it = ctx.doc().materials().find(node.material->name);
     if (it == ctx.doc().materials().end())
-        throw Error(call.functionName() + ": " + describeNode(node.id, node.name) + "'s material '" + node.material->name +
-                    "' is not in the material library");
+        throw Error(call.functionName() + ": " + describeNode(node.id, node.name) + "'s material '" +
+                    node.material->name + "' is not in the material library");
     return it->second;
 }
 
@@ -266,18 +267,18 @@ std::vector<LuaFunction> nodesLibrary(BindingContext& ctx, const HandleTypes& ty
     return {
         {"self",
          [c, t](LuaCall& call) {
-             if (c->current_node == kNoNode)
-                 throw Error(call.functionName() + ": no node's callback is running");
-             call.pushHandle(t->node, c->current_node);
+        if (c->current_node == kNoNode)
+            throw Error(call.functionName() + ": no node's callback is running");
+        call.pushHandle(t->node, c->current_node);
          }},
         {"find", [c, t](LuaCall& call) { pushNodeOrNil(call, *t, c->doc().findByName(call.string(1))); }},
         {"get",
          [c, t](LuaCall& call) {
-             const std::optional<NodeId> id = optionalNodeId(call, 1, *t);
-             pushNodeOrNil(call, *t, id ? c->doc().node(*id) : nullptr);
+        const std::optional<NodeId> id = optionalNodeId(call, 1, *t);
+        pushNodeOrNil(call, *t, id ? c->doc().node(*id) : nullptr);
          }},
         {"roots", [c, t](LuaCall& call) { pushNodeArray(call, *t, c->doc().roots()); }},
-    };
+        };
 }
 
 std::vector<LuaFunction> nodeMethods(BindingContext& ctx, const HandleTypes& types)
@@ -312,38 +313,38 @@ std::vector<LuaFunction> nodeMethods(BindingContext& ctx, const HandleTypes& typ
         {"set_scale", setter(&Transform::scale)},
         {"world_position",
          [c, node](LuaCall& call) {
-             const glm::dmat4 m = worldMatrix(c->doc(), node(call).id);
-             pushVector(call, glm::dvec3(m[3]));
+        const glm::dmat4 m = worldMatrix(c->doc(), node(call).id);
+        pushVector(call, glm::dvec3(m[3]));
          }},
         {"visible", [node](LuaCall& call) { call.pushBoolean(node(call).visible); }},
         {"set_visible",
          [c, node](LuaCall& call) {
-             const Node& n = node(call);
-             applyCommand(*c, call, SetVisible(n.id, call.boolean(2)));
+        const Node& n = node(call);
+        applyCommand(*c, call, SetVisible(n.id, call.boolean(2)));
          }},
         {"material",
          [t, node](LuaCall& call) {
-             const Node& n = node(call);
-             if (n.material)
-                 call.pushHandle(t->material, n.id);
-             else
-                 call.pushNil();
+        const Node& n = node(call);
+        if (n.material)
+            call.pushHandle(t->material, n.id);
+        else
+            call.pushNil();
          }},
         {"light",
          [node](LuaCall& call) {
-             const Node& n = node(call);
-             if (n.light)
-                 pushLight(call, *n.light);
-             else
-                 call.pushNil();
+        const Node& n = node(call);
+        if (n.light)
+            pushLight(call, *n.light);
+        else
+            call.pushNil();
          }},
         {"set_light",
          [c, node](LuaCall& call) {
-             const Node& n = node(call);
-             const VirtualLightComponent light = updatedLight(call, n.light.value_or(VirtualLightComponent{}));
-             applyCommand(*c, call, SetLight(n.id, light));
+        const Node& n = node(call);
+        const VirtualLightComponent light = updatedLight(call, n.light.value_or(VirtualLightComponent{}));
+        applyCommand(*c, call, SetLight(n.id, light));
          }},
-    };
+        };
 }
 
 std::vector<LuaFunction> materialMethods(BindingContext& ctx, const HandleTypes& types)
@@ -360,32 +361,32 @@ std::vector<LuaFunction> materialMethods(BindingContext& ctx, const HandleTypes&
         {"node", [t, node](LuaCall& call) { call.pushHandle(t->node, node(call).id); }},
         {"parameters",
          [c, node](LuaCall& call) {
-             const MaterialDefinition& m = materialOf(*c, call, node(call));
-             call.pushTable(static_cast<int>(m.parameters.size()), 0);
-             for (std::size_t k = 0; k < m.parameters.size(); ++k) {
-                 call.pushString(m.parameters[k].name);
-                 call.setIndex(static_cast<std::int64_t>(k + 1));
-             }
+        const MaterialDefinition& m = materialOf(*c, call, node(call));
+        call.pushTable(static_cast<int>(m.parameters.size()), 0);
+        for (std::size_t k = 0; k < m.parameters.size(); ++k) {
+            call.pushString(m.parameters[k].name);
+            call.setIndex(static_cast<std::int64_t>(k + 1));
+        }
          }},
         {"get",
          [c, node](LuaCall& call) {
-             const Node& n = node(call);
-             const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
-             pushParameter(call, p, currentParameter(n, p));
+        const Node& n = node(call);
+        const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
+        pushParameter(call, p, currentParameter(n, p));
          }},
         {"set",
          [c, node](LuaCall& call) {
-             const Node& n = node(call);
-             const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
-             applyCommand(*c, call, SetParameter(n.id, p.name, readParameter(call, 3, p)));
+        const Node& n = node(call);
+        const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
+        applyCommand(*c, call, SetParameter(n.id, p.name, readParameter(call, 3, p)));
          }},
         {"reset",
          [c, node](LuaCall& call) {
-             const Node& n = node(call);
-             const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
-             applyCommand(*c, call, SetParameter(n.id, p.name, std::nullopt));
+        const Node& n = node(call);
+        const MaterialParameter& p = parameterOf(call, n, materialOf(*c, call, n), std::string(call.string(2)));
+        applyCommand(*c, call, SetParameter(n.id, p.name, std::nullopt));
          }},
-    };
+        };
 }
 
 } // namespace

@@ -114,110 +114,110 @@ const PinholeCamera& cameraOf(const BindingContext& ctx, const LuaCall& call)
 void registerPlaneBindings(LuaRuntime& runtime, BindingContext& context)
 {
     BindingContext* c = &context;
-    runtime.registerLibrary(
-        "planes",
-        {
-            {"all",
-             [c](LuaCall& call) {
-                 call.pushTable(static_cast<int>(c->planes.size()), 0);
-                 for (std::size_t k = 0; k < c->planes.size(); ++k) {
-                     pushPlane(call, c->planes[k]);
-                     call.setIndex(static_cast<std::int64_t>(k + 1));
-                 }
-             }},
-            {"get",
-             [c](LuaCall& call) {
-                 const std::int64_t id = call.integer(1);
-                 for (const TrackedPlane& p : c->planes)
-                     if (p.id == id) {
-                         pushPlane(call, p);
-                         return;
-                     }
-                 call.pushNil();
-             }},
-            {"nearest",
-             [c](LuaCall& call) {
-                 const glm::dvec3 point = readVector(call, 1);
-                 const int filter = call.isTable(1) ? 2 : 4;
-                 const std::string_view kind = call.isNil(filter) ? std::string_view() : call.string(filter);
-                 if (!kind.empty() && !knownPlaneKind(kind))
-                     call.argumentError(filter, "a plane role (floor, ceiling, table, wall, other) or type "
-                                                "(horizontal_up, horizontal_down, vertical) expected");
-                 const TrackedPlane* best = nullptr;
-                 double best_distance = std::numeric_limits<double>::infinity();
-                 for (const TrackedPlane& p : c->planes) {
-                     if (!planeMatches(p.plane, kind))
-                         continue;
-                     const double d = distanceToPlane(p.plane, point);
-                     if (d < best_distance) {
-                         best_distance = d;
-                         best = &p;
-                     }
-                 }
-                 if (!best) {
-                     call.pushNil();
-                     return;
-                 }
-                 pushPlane(call, *best);
-                 call.pushNumber(best_distance);
-             }},
-            {"raycast",
-             [c](LuaCall& call) {
-                 const glm::dvec3 origin = readVector(call, 1);
-                 const int next = call.isTable(1) ? 2 : 4;
-                 const glm::dvec3 direction = readVector(call, next);
-                 const bool infinite = infiniteOption(call, call.isTable(next) ? next + 1 : next + 3);
-                 if (const auto hit = raycastPlanes(origin, direction, c->planes, infinite))
-                     pushHit(call, *hit, false);
-                 else
-                     call.pushNil();
-             }},
+    runtime.registerLibrary("planes",
+                            {
+                                {"all",
+                                 [c](LuaCall& call) {
+        call.pushTable(static_cast<int>(c->planes.size()), 0);
+        for (std::size_t k = 0; k < c->planes.size(); ++k) {
+            pushPlane(call, c->planes[k]);
+            call.setIndex(static_cast<std::int64_t>(k + 1));
+        }
+                                 }},
+                                {"get",
+                                 [c](LuaCall& call) {
+        const std::int64_t id = call.integer(1);
+        for (const TrackedPlane& p : c->planes)
+            if (p.id == id) {
+                pushPlane(call, p);
+                return;
+            }
+        call.pushNil();
+                                 }},
+                            {"nearest",
+                             [c](LuaCall& call) {
+        const glm::dvec3 point = readVector(call, 1);
+        const int filter = call.isTable(1) ? 2 : 4;
+        const std::string_view kind = call.isNil(filter) ? std::string_view() : call.string(filter);
+        if (!kind.empty() && !knownPlaneKind(kind))
+            call.argumentError(filter, "a plane role (floor, ceiling, table, wall, other) or type "
+                                       "(horizontal_up, horizontal_down, vertical) expected");
+        const TrackedPlane* best = nullptr;
+        double best_distance = std::numeric_limits<double>::infinity();
+        for (const TrackedPlane& p : c->planes) {
+            if (!planeMatches(p.plane, kind))
+                continue;
+            const double d = distanceToPlane(p.plane, point);
+            if (d < best_distance) {
+                best_distance = d;
+                best = &p;
+            }
+        }
+        if (!best) {
+            call.pushNil();
+            return;
+        }
+        pushPlane(call, *best);
+        call.pushNumber(best_distance);
+                             }},
+                            {"raycast",
+                             [c](LuaCall& call) {
+        const glm::dvec3 origin = readVector(call, 1);
+        const int next = call.isTable(1) ? 2 : 4;
+        const glm::dvec3 direction = readVector(call, next);
+        const bool infinite = infiniteOption(call, call.isTable(next) ? next + 1 : next + 3);
+        if (const auto hit = raycastPlanes(origin, direction, c->planes, infinite))
+            pushHit(call, *hit, false);
+        else
+            call.pushNil();
+                             }},
         });
-    runtime.registerLibrary("mesh", {
-                                        {"available", [c](LuaCall& call) { call.pushBoolean(!c->real_mesh.empty()); }},
-                                        {"raycast",
-                                         [c](LuaCall& call) {
-                                             const glm::dvec3 origin = readVector(call, 1);
-                                             const glm::dvec3 direction = readVector(call, call.isTable(1) ? 2 : 4);
-                                             if (const auto hit = raycastMesh(origin, direction, c->real_mesh))
-                                                 pushHit(call, *hit, true);
-                                             else
-                                                 call.pushNil();
-                                         }},
-                                    });
-    runtime.registerLibrary(
-        "camera", {
-                      {"ray",
-                       [c](LuaCall& call) {
-                           const PinholeCamera& camera = cameraOf(*c, call);
-                           glm::dvec3 origin, direction;
-                           cameraRay(camera, call.number(1), call.number(2), origin, direction);
-                           pushVector(call, origin);
-                           pushVector(call, direction);
-                       }},
-                      {"position",
-                       [c](LuaCall& call) {
-                           const PinholeCamera& camera = cameraOf(*c, call);
-                           pushVector(call, -(glm::transpose(camera.rotation) * camera.translation));
-                       }},
-                      {"size",
-                       [c](LuaCall& call) {
-                           const PinholeCamera& camera = cameraOf(*c, call);
-                           call.pushInteger(camera.width);
-                           call.pushInteger(camera.height);
-                       }},
-                      {"project",
-                       [c](LuaCall& call) {
-                           const PinholeCamera& camera = cameraOf(*c, call);
-                           const glm::dvec3 p = camera.rotation * readVector(call, 1) + camera.translation;
-                           if (!(p.z > camera.near)) {
-                               call.pushNil();
-                               return;
-                           }
-                           call.pushNumber(camera.fx * p.x / p.z + camera.cx);
-                           call.pushNumber(camera.fy * p.y / p.z + camera.cy);
-                       }},
-                  });
+    runtime.registerLibrary("mesh",
+                            {
+                                {"available", [c](LuaCall& call) { call.pushBoolean(!c->real_mesh.empty()); }},
+                                {"raycast",
+                                 [c](LuaCall& call) {
+        const glm::dvec3 origin = readVector(call, 1);
+        const glm::dvec3 direction = readVector(call, call.isTable(1) ? 2 : 4);
+        if (const auto hit = raycastMesh(origin, direction, c->real_mesh))
+            pushHit(call, *hit, true);
+        else
+            call.pushNil();
+                                 }},
+    });
+    runtime.registerLibrary("camera",
+                            {
+                                {"ray",
+                                 [c](LuaCall& call) {
+        const PinholeCamera& camera = cameraOf(*c, call);
+        glm::dvec3 origin, direction;
+        cameraRay(camera, call.number(1), call.number(2), origin, direction);
+        pushVector(call, origin);
+        pushVector(call, direction);
+                                 }},
+                                {"position",
+                                 [c](LuaCall& call) {
+        const PinholeCamera& camera = cameraOf(*c, call);
+        pushVector(call, -(glm::transpose(camera.rotation) * camera.translation));
+                                 }},
+                            {"size",
+                             [c](LuaCall& call) {
+        const PinholeCamera& camera = cameraOf(*c, call);
+        call.pushInteger(camera.width);
+        call.pushInteger(camera.height);
+                             }},
+                            {"project",
+                             [c](LuaCall& call) {
+        const PinholeCamera& camera = cameraOf(*c, call);
+        const glm::dvec3 p = camera.rotation * readVector(call, 1) + camera.translation;
+        if (!(p.z > camera.near)) {
+            call.pushNil();
+            return;
+        }
+        call.pushNumber(camera.fx * p.x / p.z + camera.cx);
+        call.pushNumber(camera.fy * p.y / p.z + camera.cy);
+                             }},
+        });
 }
 
 } // namespace lumis::lua_detail

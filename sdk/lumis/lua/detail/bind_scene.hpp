@@ -2,9 +2,9 @@
 // Every scene binding a behaviour gets (docs/scripting.md, "API reference"), registered into a
 // LuaRuntime before its first script: nodes and materials (bind_nodes), the light estimate
 // (bind_estimate), planes, the real-scene mesh and the AR camera (bind_planes), time and log.
+#include <lumis/lua/behaviour_event.hpp>
 #include <lumis/lua/detail/bind_estimate.hpp>
 #include <lumis/lua/detail/bind_nodes.hpp>
-#include <lumis/lua/behaviour_event.hpp>
 
 namespace lumis::lua_detail {
 
