@@ -19,8 +19,8 @@ struct Bench {
     Bench()
     {
         type = runtime.registerHandleType("thing", {{"value", [](LuaCall& call) {
-                                                    call.pushNumber(static_cast<double>(call.handle(1, Bench::type)));
-                                                }}});
+                                                         call.pushNumber(static_cast<double>(call.handle(1, Bench::type)));
+                                                     }}});
         runtime.registerLibrary("bench", {{"identity", [](LuaCall& call) { call.pushNumber(call.number(1)); }},
                                           {"thing", [](LuaCall& call) { call.pushHandle(Bench::type, 7); }}});
     }

@@ -25,33 +25,37 @@ protected:
     {
         lamp_ = runtime().registerHandleType(
             "lamp", {{"brightness", [this](LuaCall& call) { call.pushNumber(lamps_.at(call.handle(1, lamp_), call)); }},
-                     {"set", [this](LuaCall& call) {
-                          lamps_.at(call.handle(1, lamp_), call) = call.number(2);
-                      }}});
+                     {"set", [this](LuaCall& call) { lamps_.at(call.handle(1, lamp_), call) = call.number(2); }}});
         runtime().registerLibrary(
-            "lamps", {{"get", [this](LuaCall& call) { call.pushHandle(lamp_, static_cast<std::uint64_t>(call.integer(1))); }},
-                      {"add", [](LuaCall& call) { call.pushNumber(call.number(1) + call.optionalNumber(2).value_or(1)); }},
-                      {"named", [](LuaCall& call) { call.pushString("lamp " + std::string(call.string(1))); }},
-                      {"split", [](LuaCall& call) {
-                           call.pushTable(2, 1);
-                           call.pushNumber(call.numberField(1, "x").value_or(-1));
-                           call.setIndex(1);
-                           call.pushNumber(call.numberAt(1, 2).value_or(-1));
-                           call.setIndex(2);
-                           call.pushInteger(static_cast<std::int64_t>(call.length(1)));
-                           call.setField("n");
-                       }},
-                      {"many", [](LuaCall& call) {
-                           call.pushBoolean(true);
-                           call.pushNil();
-                           call.pushString("three");
-                       }},
-                      {"throws", [](LuaCall&) { throw std::runtime_error("a C++ failure"); }},
-                      {"throws_other", [](LuaCall&) { throw 42; }}});
+            "lamps",
+            {{"get", [this](LuaCall& call) { call.pushHandle(lamp_, static_cast<std::uint64_t>(call.integer(1))); }},
+             {"add", [](LuaCall& call) { call.pushNumber(call.number(1) + call.optionalNumber(2).value_or(1)); }},
+             {"named", [](LuaCall& call) { call.pushString("lamp " + std::string(call.string(1))); }},
+             {"split",
+              [](LuaCall& call) {
+            call.pushTable(2, 1);
+            call.pushNumber(call.numberField(1, "x").value_or(-1));
+            call.setIndex(1);
+            call.pushNumber(call.numberAt(1, 2).value_or(-1));
+            call.setIndex(2);
+            call.pushInteger(static_cast<std::int64_t>(call.length(1)));
+            call.setField("n");
+              }},
+             {"many",
+              [](LuaCall& call) {
+            call.pushBoolean(true);
+            call.pushNil();
+            call.pushString("three");
+              }},
+            {"throws", [](LuaCall&) { throw std::runtime_error("a C++ failure"); }},
+            {"throws_other", [](LuaCall&) { throw 42; }}});
         lamps_.brightness = {{1, 0.5}, {2, 1.0}};
     }
 
-    CallOutcome run(const std::string& body) { return update(instance("s" + std::to_string(++count_) + ".lua", updateScript(body))); }
+    CallOutcome run(const std::string& body)
+    {
+        return update(instance("s" + std::to_string(++count_) + ".lua", updateScript(body)));
+    }
 
     Lamps lamps_;
     HandleType lamp_;
@@ -68,8 +72,8 @@ TEST_F(Bindings, FunctionsReadArgumentsAndReturnResults)
       test.report(select("#", lamps.many()))
     )");
     ASSERT_EQ(outcome.status, CallStatus::Ran) << outcome.error->describe();
-    EXPECT_EQ(reported, (std::vector<std::string>{"3", "2.500000", "lamp desk", "3", "7", "2", "true", "nil", "three",
-                                                  "3"}));
+    EXPECT_EQ(reported,
+              (std::vector<std::string>{"3", "2.500000", "lamp desk", "3", "7", "2", "true", "nil", "three", "3"}));
 }
 
 struct BadCall {
@@ -77,6 +81,8 @@ struct BadCall {
     const char* body;
     const char* message;
 };
+
+void PrintTo(const BadCall& bad, std::ostream* out) { *out << bad.name; }
 
 class BadBindingCall : public Bindings, public ::testing::WithParamInterface<BadCall> {};
 

@@ -74,8 +74,8 @@ TEST_F(LuaTest, AnUnknownCallbackNameIsTheHostsError)
 
 TEST_F(LuaTest, ARuntimeErrorNamesFileLineAndTraceback)
 {
-    const InstanceId id = instance("fails.lua", "local function inner(x)\n  return x.field\nend\n" +
-                                                    updateScript("inner(nil)"));
+    const InstanceId id = instance("fails.lua",
+                                   "local function inner(x)\n  return x.field\nend\n" + updateScript("inner(nil)"));
     const CallOutcome outcome = update(id);
     ASSERT_EQ(outcome.status, CallStatus::Failed);
     const ScriptError& error = *outcome.error;
@@ -137,6 +137,8 @@ struct BadTable {
     const char* script;
     const char* message;
 };
+
+void PrintTo(const BadTable& bad, std::ostream* out) { *out << bad.name; }
 
 class BadScriptTable : public LuaTest, public ::testing::WithParamInterface<BadTable> {};
 

@@ -50,12 +50,10 @@ const Hostile kHostile[] = {
     {"RepSeparator", "local s = ('x'):rep(2^20, ('y'):rep(100))", ScriptErrorKind::Runtime, "string.rep"},
     {"PathologicalPattern", "string.find(string.rep('a', 1e5), '.-.-.-.-b')", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
-    {"QuadraticPattern", "string.find(string.rep('a', 1e5), 'a*b')", ScriptErrorKind::Budget,
-     "instruction budget exceeded"},
+    {"QuadraticPattern", "string.find(string.rep('a', 1e5), 'a*b')", ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"BacktrackingMatch", "(('a'):rep(1e4)):match(('a.*'):rep(10) .. 'b')", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
-    {"PatternGsub", "string.gsub(string.rep('a', 1e5), '.-.-.-b', '')", ScriptErrorKind::Budget,
-     "instruction budget exceeded"},
+    {"PatternGsub", "string.gsub(string.rep('a', 1e5), '.-.-.-b', '')", ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"PatternGmatch", "for m in string.gmatch(string.rep('a', 1e5), '.-.-.-b') do end", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
     {"PlainFindLoop", "local s = ('x'):rep(1e6) while true do s:find('y', 1, true) end", ScriptErrorKind::Budget,
@@ -67,8 +65,7 @@ const Hostile kHostile[] = {
     {"Require", "require('os')", ScriptErrorKind::Runtime, "'require' is not available to lumis scripts"},
     {"Load", "load('return 1')", ScriptErrorKind::Runtime, "'load' is not available to lumis scripts"},
     {"LoadBinary", "load('\\27Lua\\84\\0')", ScriptErrorKind::Runtime, "'load' is not available"},
-    {"StringDump", "string.dump(function() end)", ScriptErrorKind::Runtime,
-     "'string.dump' is not available to lumis scripts"},
+    {"StringDump", "string.dump(function() end)", ScriptErrorKind::Runtime, "'string.dump' is not available to lumis scripts"},
     {"Dofile", "dofile('/etc/passwd')", ScriptErrorKind::Runtime, "'dofile' is not available"},
     {"Package", "package.loadlib('libc.so.6', 'system')", ScriptErrorKind::Runtime, "'package' is not available"},
     {"DebugSethook", "debug.sethook()", ScriptErrorKind::Runtime, "'debug' is not available to lumis scripts"},
@@ -76,16 +73,14 @@ const Hostile kHostile[] = {
      "keeps the sandbox's metatable"},
     {"SetmetatableOnEnv", "setmetatable(_ENV, nil)", ScriptErrorKind::Runtime, "keeps the sandbox's metatable"},
     {"StringMetatable", "getmetatable('').__index.rep = nil", ScriptErrorKind::Runtime, "attempt to index"},
-    {"CollectgarbageStop", "collectgarbage('stop')", ScriptErrorKind::Runtime,
-     "collectgarbage(\"stop\") is not available"},
+    {"CollectgarbageStop", "collectgarbage('stop')", ScriptErrorKind::Runtime, "collectgarbage(\"stop\") is not available"},
     {"CollectgarbageCollect", "collectgarbage()", ScriptErrorKind::Runtime, "collectgarbage(\"collect\")"},
     {"CollectgarbageGenerational", "collectgarbage('generational')", ScriptErrorKind::Runtime, "not available"},
     // A million small frames (Lua's stack limit) need ~76 MB: the memory cap stops them first.
     {"DeepRecursion", "local function f() return 1 + f() end f()", ScriptErrorKind::Memory, "memory limit exceeded"},
     {"DeepRecursionWideFrames", "local function f(a, b, c, d, e, g, h, i) return 1 + f(a, b, c, d, e, g, h, i) end f()",
      ScriptErrorKind::Runtime, "stack overflow"},
-    {"DeepCRecursion", "local function f() return ('x'):gsub('x', f) end f()", ScriptErrorKind::Runtime,
-     "stack overflow"},
+    {"DeepCRecursion", "local function f() return ('x'):gsub('x', f) end f()", ScriptErrorKind::Runtime, "stack overflow"},
     {"ErrorObjectTostring", "error(setmetatable({}, {__tostring = function() while true do end end}))",
      ScriptErrorKind::Runtime, "(error object is a table value)"},
     {"ErrorInGc", "setmetatable({}, {__gc = function() error('boom') end})", ScriptErrorKind::Runtime,
@@ -116,15 +111,12 @@ const Hostile kHostile[] = {
      ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"CloseLoop", "do local x <close> = setmetatable({}, {__close = function() while true do end end}) end",
      ScriptErrorKind::Budget, "instruction budget exceeded"},
-    {"CloseAfterTrip",
-     "local x <close> = setmetatable({}, {__close = function() while true do end end}) while true do end",
+    {"CloseAfterTrip", "local x <close> = setmetatable({}, {__close = function() while true do end end}) while true do end",
      ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"TableMoveHuge", "table.move({}, 1, 1e12, 1)", ScriptErrorKind::Budget, "instruction budget exceeded"},
-    {"TableInsertLen",
-     "local t = setmetatable({}, {__len = function() return 2^40 end}) table.insert(t, 1, 0)",
+    {"TableInsertLen", "local t = setmetatable({}, {__len = function() return 2^40 end}) table.insert(t, 1, 0)",
      ScriptErrorKind::Budget, "instruction budget exceeded"},
-    {"ConcatTostringIndex",
-     "local t = setmetatable({}, {__index = function() return 'x' end}) table.concat(t, '', 1, 1e12)",
+    {"ConcatTostringIndex", "local t = setmetatable({}, {__index = function() return 'x' end}) table.concat(t, '', 1, 1e12)",
      ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"LongConcatLoop", "local s = ('x'):rep(1e6) while true do local t = s .. s end", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
@@ -152,8 +144,8 @@ TEST_F(MemoryCap, ATableGrowingLoopIsStoppedAndItsMemoryReturns)
 {
     const std::size_t before = runtime().memoryUsed();
     const InstanceId bad = instance("grow.lua", updateScript("local t = {} while true do t[#t + 1] = {} end"));
-    const InstanceId keeper =
-        instance("keep.lua", updateScript("self.t = self.t or {} for i = 1, 1e9 do self.t[#self.t + 1] = {i} end"));
+    const InstanceId keeper = instance("keep.lua",
+                                       updateScript("self.t = self.t or {} for i = 1, 1e9 do self.t[#self.t + 1] = {i} end"));
     const InstanceId good = instance("good.lua", updateScript("local t = {} for i = 1, 1000 do t[i] = {i} end "
                                                               "test.report(#t)"));
     for (InstanceId hostile : {bad, keeper}) {
@@ -230,8 +222,8 @@ TEST_F(LuaTest, ABinaryChunkFileIsRefused)
 
 TEST_F(LuaTest, ATripIsReportedWhereItHappened)
 {
-    const InstanceId bad = instance("spin.lua", "local function spin()\n  while true do\n  end\nend\n" +
-                                                    updateScript("spin()"));
+    const InstanceId bad = instance("spin.lua",
+                                    "local function spin()\n  while true do\n  end\nend\n" + updateScript("spin()"));
     const CallOutcome outcome = update(bad);
     ASSERT_TRUE(outcome.error.has_value());
     EXPECT_TRUE(outcome.error->line == 2 || outcome.error->line == 3) << outcome.error->describe();

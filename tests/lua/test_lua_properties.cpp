@@ -44,9 +44,8 @@ TEST_F(LuaTest, SelfStartsWithTheDefaultsOrTheScenesValues)
         script, {{"speed", 4.0}, {"lit", false}, {"tint", Colour{glm::dvec3(0, 0, 1)}}, {"target", NodeRef{42}}});
     update(defaults);
     update(set);
-    EXPECT_EQ(reported,
-              (std::vector<std::string>{"1.500000", "true", "1", "0.500000", "0.250000", "2", "nil", "0", // defaults
-                                        "4", "false", "0", "0", "1", "2", "42", "0"}));
+    EXPECT_EQ(reported, (std::vector<std::string>{"1.500000", "true", "1", "0.500000", "0.250000", "2", "nil", "0", // defaults
+                                                  "4", "false", "0", "0", "1", "2", "42", "0"}));
 }
 
 TEST_F(LuaTest, SetPropertyChangesSelfAndChecksTheDeclaration)
@@ -95,6 +94,8 @@ struct BadDeclaration {
     const char* message;
 };
 
+void PrintTo(const BadDeclaration& bad, std::ostream* out) { *out << bad.name; }
+
 class BadPropertyDeclaration : public LuaTest, public ::testing::WithParamInterface<BadDeclaration> {};
 
 TEST_P(BadPropertyDeclaration, IsRefusedWithItsReason)
@@ -108,14 +109,12 @@ TEST_P(BadPropertyDeclaration, IsRefusedWithItsReason)
 }
 
 const BadDeclaration kBadDeclarations[] = {
-    {"NoType", "{ speed = { default = 1 } }",
-     "property 'speed' needs a type (\"number\", \"boolean\", \"colour\" or \"node\")"},
+    {"NoType", "{ speed = { default = 1 } }", "property 'speed' needs a type (\"number\", \"boolean\", \"colour\" or \"node\")"},
     {"UnknownType", "{ speed = { type = \"vector\" } }",
      "property 'speed': unknown type 'vector' (\"number\", \"boolean\", \"colour\" or \"node\")"},
     {"AmericanColour", "{ tint = { type = \"color\" } }",
      "property 'tint': unknown type 'color' (\"number\", \"boolean\", \"colour\" or \"node\")"},
-    {"NotATable", "{ speed = 1 }",
-     "property 'speed' is declared as a number; declare it as a table {type = …, default = …}"},
+    {"NotATable", "{ speed = 1 }", "property 'speed' is declared as a number; declare it as a table {type = …, default = …}"},
     {"MisspelledKey", "{ speed = { type = \"number\", defualt = 1 } }",
      "property 'speed': unknown key 'defualt' (a declaration has type, default, min and max)"},
     {"WrongDefaultType", "{ speed = { type = \"number\", default = \"fast\" } }",
@@ -123,8 +122,7 @@ const BadDeclaration kBadDeclarations[] = {
     {"DefaultOutOfRange", "{ speed = { type = \"number\", default = 5, max = 2 } }",
      "property 'speed': 5 is above its maximum 2"},
     {"MinAboveMax", "{ speed = { type = \"number\", min = 3, max = 2 } }", "property 'speed': min is above max"},
-    {"InfiniteDefault", "{ speed = { type = \"number\", default = math.huge } }",
-     "property 'speed': default must be finite"},
+    {"InfiniteDefault", "{ speed = { type = \"number\", default = math.huge } }", "property 'speed': default must be finite"},
     {"RangeOnBoolean", "{ lit = { type = \"boolean\", min = 0 } }",
      "property 'lit': min and max are for numbers, not a boolean"},
     {"BooleanDefault", "{ lit = { type = \"boolean\", default = 1 } }",
@@ -137,8 +135,7 @@ const BadDeclaration kBadDeclarations[] = {
      "property 'target': a node property has no default (the scene sets it)"},
     {"BadName", "{ [\"two words\"] = { type = \"number\" } }",
      "property names are identifiers of at most 64 characters: two words is not"},
-    {"NumberName", "{ { type = \"number\" } }",
-     "property names are identifiers of at most 64 characters: (a number) is not"},
+    {"NumberName", "{ { type = \"number\" } }", "property names are identifiers of at most 64 characters: (a number) is not"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Lua, BadPropertyDeclaration, ::testing::ValuesIn(kBadDeclarations),

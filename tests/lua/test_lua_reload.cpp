@@ -52,8 +52,7 @@ TEST_F(Reload, AChangedFileReplacesTheOldVersionAndStateSurvives)
     EXPECT_EQ(report.reloaded, (std::vector<ScriptId>{script}));
     EXPECT_TRUE(report.errors.empty());
     update(id);
-    EXPECT_EQ(reported,
-              (std::vector<std::string>{"v1", "1", "v1", "2", "reloaded from", "2", "false", "v2", "12"}));
+    EXPECT_EQ(reported, (std::vector<std::string>{"v1", "1", "v1", "2", "reloaded from", "2", "false", "v2", "12"}));
     EXPECT_TRUE(runtime().hasCallback(script, ScriptCallback::Reload));
     EXPECT_TRUE(runtime().reloadIfChanged().reloaded.empty()); // once
 }
@@ -70,7 +69,7 @@ TEST_F(Reload, ASyntaxErrorKeepsTheOldVersionRunning)
     EXPECT_EQ(report.errors[0].kind, ScriptErrorKind::Syntax);
     EXPECT_EQ(report.errors[0].line, 1);
     EXPECT_TRUE(contains(report.errors[0].message, "unexpected symbol near 'end'")) << report.errors[0].message;
-    EXPECT_TRUE(runtime().scriptLoaded(script));      // the old version
+    EXPECT_TRUE(runtime().scriptLoaded(script)); // the old version
     EXPECT_TRUE(runtime().scriptError(script).has_value());
     EXPECT_EQ(update(id).status, CallStatus::Ran);
     EXPECT_TRUE(runtime().reloadIfChanged().errors.empty()); // reported once, not at every poll
@@ -157,8 +156,8 @@ TEST_F(Reload, PollingIsCheap)
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < 100; ++i)
         runtime().reloadIfChanged();
-    const double per_poll_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / 100;
+    const double per_poll_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+                               100;
     EXPECT_LT(per_poll_ms, 5.0) << "50 scripts"; // one stat() each, ~1 µs
 }
 

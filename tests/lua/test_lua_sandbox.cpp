@@ -86,13 +86,16 @@ struct Agreement {
     const char* stock_lua;
 };
 
+void PrintTo(const Agreement& agreement, std::ostream* out) { *out << agreement.expression; }
+
 class AgreesWithLua : public LuaTest, public ::testing::WithParamInterface<Agreement> {};
 
 TEST_P(AgreesWithLua, InTheSandbox)
 {
     const std::string body = "local function show(...) local t = {} for i = 1, select('#', ...) do "
                              "t[#t + 1] = tostring((select(i, ...))) end return table.concat(t, '|') end\n"
-                             "test.report(show(" + std::string(GetParam().expression) + "))";
+                             "test.report(show(" +
+                             std::string(GetParam().expression) + "))";
     const InstanceId id = instance("agree.lua", updateScript(body));
     const CallOutcome outcome = update(id);
     ASSERT_EQ(outcome.status, CallStatus::Ran) << (outcome.error ? outcome.error->describe() : "");
@@ -134,21 +137,26 @@ const Agreement kPatterns[] = {
     {R"lua(("abc"):find("b", 10))lua", "nil"},
     {R"lua(("abc"):match("^$"))lua", "nil"},
     {R"lua((""):match("^$"))lua", ""},
-    {R"lua((function() local w = {} for k, v in ("a=1, b=2, c=3"):gmatch("(%w+)=(%w+)") do w[#w + 1] = k .. v end return table.concat(w, ",") end)())lua", "a1,b2,c3"},
-    {R"lua((function() local w = {} for p in ("abc"):gmatch("()") do w[#w + 1] = p end return table.concat(w, ",") end)())lua", "1,2,3,4"},
+    {R"lua((function() local w = {} for k, v in ("a=1, b=2, c=3"):gmatch("(%w+)=(%w+)") do w[#w + 1] = k .. v end return table.concat(w, ",") end)())lua",
+     "a1,b2,c3"},
+    {R"lua((function() local w = {} for p in ("abc"):gmatch("()") do w[#w + 1] = p end return table.concat(w, ",") end)())lua",
+     "1,2,3,4"},
 };
 INSTANTIATE_TEST_SUITE_P(Patterns, AgreesWithLua, ::testing::ValuesIn(kPatterns));
 
 // The charged functions run Lua's own after paying.
 const Agreement kCharged[] = {
-    {R"lua((function() local t = {1, 2, 3} table.insert(t, 4) table.insert(t, 1, 0) return table.concat(t, ",") end)())lua", "0,1,2,3,4"},
-    {R"lua((function() local t = {1, 2, 3} return table.remove(t), table.remove(t, 1), table.concat(t, ",") end)())lua", "3|1|2"},
+    {R"lua((function() local t = {1, 2, 3} table.insert(t, 4) table.insert(t, 1, 0) return table.concat(t, ",") end)())lua",
+     "0,1,2,3,4"},
+    {R"lua((function() local t = {1, 2, 3} return table.remove(t), table.remove(t, 1), table.concat(t, ",") end)())lua",
+     "3|1|2"},
     {R"lua(table.concat(table.move({1, 2, 3}, 1, 3, 2), ","))lua", "1,1,2,3"},
     {R"lua(table.unpack({1, 2, 3}))lua", "1|2|3"},
     {R"lua(table.unpack({1, 2, 3}, 2))lua", "2|3"},
     {R"lua(table.unpack({1, 2, 3}, -1, 1))lua", "nil|nil|1"},
     {R"lua((function() local s = {5, 2, 8, 1} table.sort(s) return table.concat(s, ",") end)())lua", "1,2,5,8"},
-    {R"lua((function() local s = {5, 2, 8, 1} table.sort(s, function(a, b) return a > b end) return table.concat(s, ",") end)())lua", "8,5,2,1"},
+    {R"lua((function() local s = {5, 2, 8, 1} table.sort(s, function(a, b) return a > b end) return table.concat(s, ",") end)())lua",
+     "8,5,2,1"},
     {R"lua(table.concat({1, 2, 3}, "-", 2, 3))lua", "2-3"},
     {R"lua(table.concat({}, "x"))lua", ""},
     {R"lua(("abc"):rep(2, "-"))lua", "abc-abc"},
@@ -195,9 +203,9 @@ TEST_F(Sandbox, CoroutinesWorkUnderTheBudget)
     ASSERT_EQ(reported.size(), 17u) << ::testing::PrintToString(reported);
     EXPECT_TRUE(contains(reported[12], "script1.lua:8: inside")) << reported[12];
     reported[12] = "";
-    EXPECT_EQ(reported, (std::vector<std::string>{"1", "2", "3", "done", "true", "3", "true", "20", "dead", "false",
-                                                  "cannot resume dead coroutine", "false", "", "false", "true",
-                                                  "closed", "true"}));
+    EXPECT_EQ(reported,
+              (std::vector<std::string>{"1", "2", "3", "done", "true", "3", "true", "20", "dead", "false",
+                                        "cannot resume dead coroutine", "false", "", "false", "true", "closed", "true"}));
 }
 
 TEST_F(Sandbox, XpcallCallsItsHandlerWithTheError)

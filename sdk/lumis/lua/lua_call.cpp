@@ -87,8 +87,8 @@ std::uint64_t LuaCall::handle(int index, HandleType type) const
                                          ? types[static_cast<std::size_t>(type.index)]
                                          : std::string("handle");
         const int actual = index <= arguments_ ? lua_type(state_, index) : LUA_TNONE;
-        argumentError(index, expected + " expected, got " +
-                                 (actual == LUA_TNONE ? "no value" : luaL_typename(state_, index)));
+        argumentError(index,
+                      expected + " expected, got " + (actual == LUA_TNONE ? "no value" : luaL_typename(state_, index)));
     }
     return *id;
 }

@@ -43,8 +43,8 @@ public:
     bool isString(int index) const;
     bool isTable(int index) const;
     double number(int index) const;
-    std::int64_t integer(int index) const; // a number with an exact integer value
-    bool boolean(int index) const;         // strictly a boolean
+    std::int64_t integer(int index) const;    // a number with an exact integer value
+    bool boolean(int index) const;            // strictly a boolean
     std::string_view string(int index) const; // valid until the binding returns
     std::optional<double> optionalNumber(int index) const;
     // The id inside a handle of `type`.

@@ -100,8 +100,8 @@ void printToLog(LuaRuntime::Impl& impl, LuaCall& call)
 
 const char* scriptCallbackName(ScriptCallback callback)
 {
-    static constexpr const char* kNames[kScriptCallbackCount] = {"on_start",  "on_update",  "on_lights_changed",
-                                                                 "on_event",  "on_reload",  "on_destroy"};
+    static constexpr const char* kNames[kScriptCallbackCount] = {"on_start", "on_update", "on_lights_changed",
+                                                                 "on_event", "on_reload", "on_destroy"};
     return kNames[static_cast<int>(callback)];
 }
 
@@ -210,11 +210,16 @@ void LuaRuntime::Impl::log(int line, const std::string& text)
         log_sink(file, line, text);
 }
 
+void LuaRuntime::Impl::checkNotInCall(const char* what) const
+{
+    if (in_call)
+        throw Error(std::string("LuaRuntime::") + what + ": a callback is running (the runtime is not re-entrant)");
+}
+
 CallOutcome LuaRuntime::Impl::call(InstanceId id, ScriptCallback callback, std::span<const ScriptValue> args)
 {
     ScriptInstance& target = instance(id);
-    if (in_call)
-        throw Error("LuaRuntime::call: a callback is running (the runtime is not re-entrant)");
+    checkNotInCall("call");
     if (target.paused)
         return {CallStatus::Paused, std::nullopt};
     const LoadedScript& owner = scripts[target.script];
@@ -234,23 +239,23 @@ CallOutcome LuaRuntime::Impl::call(InstanceId id, ScriptCallback callback, std::
     for (const ScriptValue& arg : args) {
         std::visit(
             [&](const auto& value) {
-                using T = std::decay_t<decltype(value)>;
-                if constexpr (std::is_same_v<T, std::monostate>) {
-                    lua_pushnil(L);
-                } else if constexpr (std::is_same_v<T, bool>) {
-                    lua_pushboolean(L, value ? 1 : 0);
-                } else if constexpr (std::is_same_v<T, double>) {
-                    lua_pushnumber(L, value);
-                } else if constexpr (std::is_same_v<T, std::string>) {
-                    lua_pushlstring(L, value.data(), value.size());
-                } else {
-                    static const std::string name = "an argument's push";
-                    const int before = lua_gettop(L);
-                    LuaCall push_call(L, name);
-                    value(push_call);
-                    if (lua_gettop(L) != before + 1)
-                        throw Error("LuaRuntime::call: a ScriptValue::Push must push exactly one value");
-                }
+            using T = std::decay_t<decltype(value)>;
+            if constexpr (std::is_same_v<T, std::monostate>) {
+                lua_pushnil(L);
+            } else if constexpr (std::is_same_v<T, bool>) {
+                lua_pushboolean(L, value ? 1 : 0);
+            } else if constexpr (std::is_same_v<T, double>) {
+                lua_pushnumber(L, value);
+            } else if constexpr (std::is_same_v<T, std::string>) {
+                lua_pushlstring(L, value.data(), value.size());
+            } else {
+                static const std::string name = "an argument's push";
+                const int before = lua_gettop(L);
+                LuaCall push_call(L, name);
+                value(push_call);
+                if (lua_gettop(L) != before + 1)
+                    throw Error("LuaRuntime::call: a ScriptValue::Push must push exactly one value");
+            }
             },
             arg.value());
     }
@@ -312,6 +317,7 @@ void LuaRuntime::setLogSink(ScriptLogSink sink) { impl_->log_sink = std::move(si
 
 ScriptId LuaRuntime::loadScript(const std::filesystem::path& file)
 {
+    impl_->checkNotInCall("loadScript");
     const auto id = static_cast<ScriptId>(impl_->scripts.size());
     LoadedScript script;
     script.file = file;
@@ -335,6 +341,7 @@ const std::filesystem::path& LuaRuntime::scriptFile(ScriptId script) const { ret
 
 ReloadReport LuaRuntime::reloadIfChanged()
 {
+    impl_->checkNotInCall("reloadIfChanged");
     ReloadReport report;
     for (ScriptId id = 0; id < impl_->scripts.size(); ++id) {
         if (stampOf(impl_->scripts[id].file) == impl_->scripts[id].stamp)
@@ -348,6 +355,7 @@ ReloadReport LuaRuntime::reloadIfChanged()
 
 ReloadReport LuaRuntime::reload(ScriptId script)
 {
+    impl_->checkNotInCall("reload");
     impl_->script(script);
     return impl_->reload(script);
 }
@@ -376,6 +384,7 @@ InstanceId LuaRuntime::createInstance(ScriptId script, const std::map<std::strin
 
 CallOutcome LuaRuntime::destroyInstance(InstanceId instance)
 {
+    impl_->checkNotInCall("destroyInstance");
     const ScriptInstance& target = impl_->instance(instance);
     CallOutcome outcome = impl_->call(instance, ScriptCallback::Destroy, {});
     luaL_unref(impl_->L, LUA_REGISTRYINDEX, target.self_ref);

@@ -9,7 +9,8 @@
 // every other instance goes on. lumis::Error is thrown only for the host's own mistakes (an
 // unknown id, an unknown callback name, a property value that does not fit its declaration).
 //
-// Not thread-safe: one runtime belongs to one thread.
+// Not thread-safe: one runtime belongs to one thread. Not re-entrant: while a callback runs, a
+// binding may create instances and set properties, but not call, load, reload or destroy.
 #include <lumis/lua/lua_call.hpp>
 #include <lumis/lua/sandbox_limits.hpp>
 #include <lumis/lua/script_error.hpp>
@@ -101,7 +102,7 @@ public:
     // script exists anyway (scriptError says why it is not running) and reloadIfChanged retries
     // it once the file changes.
     ScriptId loadScript(const std::filesystem::path& file);
-    bool scriptLoaded(ScriptId script) const; // its current version compiled and declared
+    bool scriptLoaded(ScriptId script) const;                             // its current version compiled and declared
     const std::optional<ScriptError>& scriptError(ScriptId script) const; // its last failure
     const std::vector<PropertyDeclaration>& properties(ScriptId script) const;
     bool hasCallback(ScriptId script, ScriptCallback callback) const;
@@ -128,8 +129,7 @@ public:
 
     // Runs callback(self, args...) under the budget. Not re-entrant: a binding cannot call it.
     CallOutcome call(InstanceId instance, ScriptCallback callback, std::span<const ScriptValue> args = {});
-    template <class... Args>
-    CallOutcome call(InstanceId instance, std::string_view callback, Args&&... args)
+    template <class... Args> CallOutcome call(InstanceId instance, std::string_view callback, Args&&... args)
     {
         const std::array<ScriptValue, sizeof...(Args)> values{ScriptValue(std::forward<Args>(args))...};
         return call(instance, scriptCallbackFromName(callback), std::span<const ScriptValue>(values));

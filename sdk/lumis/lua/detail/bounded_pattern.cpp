@@ -230,7 +230,7 @@ const char* match(MatchState* ms, const char* s, const char* p)
 init: // using goto's to optimize tail recursion
     if (p != ms->p_end) {
         switch (*p) {
-        case '(': // start capture
+        case '(':                // start capture
             if (*(p + 1) == ')') // position capture?
                 s = startCapture(ms, s, p + 2, kCapturePosition);
             else
@@ -269,8 +269,16 @@ init: // using goto's to optimize tail recursion
                 s = nullptr; // match failed
                 break;
             }
-            case '0': case '1': case '2': case '3': case '4':
-            case '5': case '6': case '7': case '8': case '9': // capture results (%0-%9)?
+            case '0':
+            case '1':
+            case '2':
+            case '3':
+            case '4':
+            case '5':
+            case '6':
+            case '7':
+            case '8':
+            case '9': // capture results (%0-%9)?
                 s = matchCapture(ms, s, uchar(*(p + 1)));
                 if (s != nullptr) {
                     p += 2;
@@ -282,16 +290,16 @@ init: // using goto's to optimize tail recursion
             }
             break;
         default:
-        dflt: { // pattern class plus optional suffix
-            const char* ep = classEnd(ms, p); // points to optional suffix
-            if (!singleMatch(ms, s, p, ep)) { // does not match at least once?
+        dflt : {                                              // pattern class plus optional suffix
+            const char* ep = classEnd(ms, p);                 // points to optional suffix
+            if (!singleMatch(ms, s, p, ep)) {                 // does not match at least once?
                 if (*ep == '*' || *ep == '?' || *ep == '-') { // accept empty?
                     p = ep + 1;
                     step(ms);
                     goto init;
                 }
                 s = nullptr; // '+' or no suffix: fail
-            } else { // matched once
+            } else {         // matched once
                 switch (*ep) {
                 case '?': { // optional
                     const char* res = match(ms, s + 1, ep + 1);
@@ -335,7 +343,7 @@ const char* memFind(lua_State* L, const char* s1, std::size_t l1, const char* s2
         return s1; // empty strings are everywhere
     if (l2 > l1)
         return nullptr;
-    l2--; // 1st char will be checked by 'memchr'
+    l2--;         // 1st char will be checked by 'memchr'
     l1 = l1 - l2; // 's2' cannot be found after that
     const char* init;
     while (l1 > 0 && (init = static_cast<const char*>(std::memchr(s1, *s2, l1))) != nullptr) {
@@ -495,7 +503,7 @@ void addReplacementString(MatchState* ms, luaL_Buffer* b, const char* s, const c
             luaL_addchar(b, *p); // '%%'
         } else if (*p == '0') {
             luaL_addlstring(b, s, static_cast<std::size_t>(e - s)); // '%0'
-        } else if (std::isdigit(uchar(*p)) != 0) { // '%n'
+        } else if (std::isdigit(uchar(*p)) != 0) {                  // '%n'
             const char* cap;
             const std::ptrdiff_t resl = getOneCapture(ms, *p - '1', s, e, &cap);
             if (resl == kCapturePosition)
@@ -554,7 +562,7 @@ int boundedGmatch(lua_State* L)
     std::size_t init = relativeStart(luaL_optinteger(L, 3, 1), ls) - 1;
     lua_settop(L, 2); // keep strings on closure to avoid being collected
     auto* gm = static_cast<GMatchState*>(lua_newuserdatauv(L, sizeof(GMatchState), 0));
-    if (init > ls) // start after string's end?
+    if (init > ls)     // start after string's end?
         init = ls + 1; // avoid overflows in 's + init'
     prepareState(&gm->ms, L, s, ls, p, lp);
     gm->src = s + init;
@@ -567,10 +575,10 @@ int boundedGmatch(lua_State* L)
 int boundedGsub(lua_State* L)
 {
     std::size_t srcl, lp;
-    const char* src = luaL_checklstring(L, 1, &srcl); // subject
-    const char* p = luaL_checklstring(L, 2, &lp);     // pattern
-    const char* lastmatch = nullptr;                   // end of last match
-    const int tr = lua_type(L, 3);                     // replacement type
+    const char* src = luaL_checklstring(L, 1, &srcl);                                    // subject
+    const char* p = luaL_checklstring(L, 2, &lp);                                        // pattern
+    const char* lastmatch = nullptr;                                                     // end of last match
+    const int tr = lua_type(L, 3);                                                       // replacement type
     const lua_Integer max_s = luaL_optinteger(L, 4, static_cast<lua_Integer>(srcl) + 1); // max replacements
     const bool anchor = (*p == '^');
     lua_Integer n = 0; // replacement count
@@ -600,7 +608,7 @@ int boundedGsub(lua_State* L)
         if (anchor)
             break;
     }
-    if (!changed) { // no changes?
+    if (!changed) {          // no changes?
         lua_pushvalue(L, 1); // return original string
     } else {
         luaL_addlstring(&b, src, static_cast<std::size_t>(ms.src_end - src));

@@ -9,8 +9,8 @@
 namespace lumis::lua_detail {
 namespace {
 
-char binding_metatable_key;  // metatable of the userdata holding a Binding
-char handle_metatables_key;  // HandleType::index + 1 → the type's metatable
+char binding_metatable_key; // metatable of the userdata holding a Binding
+char handle_metatables_key; // HandleType::index + 1 → the type's metatable
 
 struct Binding {
     std::string name;

@@ -52,6 +52,8 @@ public:
 
     // Runs the function below `nargs` arguments under the budget (handler: the error handler's index).
     int runMetered(int nargs, int nresults, int handler);
+    // Throws lumis::Error when a callback is running (a binding may not reload or destroy).
+    void checkNotInCall(const char* what) const;
     ScriptError describeFailure(int status, const LoadedScript& script, const char* callback);
     CallOutcome call(InstanceId id, ScriptCallback callback, std::span<const ScriptValue> args);
 

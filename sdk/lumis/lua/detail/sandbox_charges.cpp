@@ -15,8 +15,7 @@ namespace {
 
 using Cost = std::uint64_t (*)(lua_State*);
 
-template <Cost cost>
-int charged(lua_State* L)
+template <Cost cost> int charged(lua_State* L)
 {
     charge(L, cost(L));
     return lua_tocfunction(L, lua_upvalueindex(1))(L);

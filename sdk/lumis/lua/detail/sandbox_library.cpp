@@ -11,15 +11,15 @@ namespace lumis::lua_detail {
 namespace {
 
 // Registry keys (their addresses).
-char base_key;                 // the base functions every _ENV gets, by name
-char libraries_key;            // library name → master table (copied into every _ENV)
-char absent_metatables_key;    // library name → the metatable of its copies (names it lacks on purpose)
+char base_key;              // the base functions every _ENV gets, by name
+char libraries_key;         // library name → master table (copied into every _ENV)
+char absent_metatables_key; // library name → the metatable of its copies (names it lacks on purpose)
 char environment_metatable_key;
 
 // Base functions kept as Lua has them (each is bounded or runs metered Lua code).
-constexpr const char* kKeptBase[] = {"assert", "error",  "getmetatable", "ipairs",   "next",   "pairs",
-                                     "pcall",  "rawequal", "rawget",     "rawlen",   "rawset", "select",
-                                     "tonumber", "tostring", "type",     "_VERSION"};
+constexpr const char* kKeptBase[] = {"assert",   "error",    "getmetatable", "ipairs",  "next",   "pairs",
+                                     "pcall",    "rawequal", "rawget",       "rawlen",  "rawset", "select",
+                                     "tonumber", "tostring", "type",         "_VERSION"};
 
 // What a script reading one of these names gets told (instead of a bare nil).
 struct Removed {
@@ -42,9 +42,9 @@ constexpr Removed kRemovedGlobals[] = {
     {"unpack", "it is Lua 5.1 (use table.unpack)"},
 };
 constexpr Removed kRemovedOs[] = {
-    {"execute", "the sandbox's os has clock and time only"}, {"exit", "the sandbox's os has clock and time only"},
-    {"getenv", "the sandbox's os has clock and time only"},  {"remove", "the sandbox's os has clock and time only"},
-    {"rename", "the sandbox's os has clock and time only"},  {"tmpname", "the sandbox's os has clock and time only"},
+    {"execute", "the sandbox's os has clock and time only"},   {"exit", "the sandbox's os has clock and time only"},
+    {"getenv", "the sandbox's os has clock and time only"},    {"remove", "the sandbox's os has clock and time only"},
+    {"rename", "the sandbox's os has clock and time only"},    {"tmpname", "the sandbox's os has clock and time only"},
     {"setlocale", "the sandbox's os has clock and time only"}, {"date", "the sandbox's os has clock and time only"},
     {"difftime", "the sandbox's os has clock and time only"},
 };
@@ -110,8 +110,9 @@ int sandboxCollectgarbage(lua_State* L)
 {
     const char* option = luaL_optstring(L, 1, "collect");
     if (std::strcmp(option, "count") != 0)
-        return luaL_error(L, "collectgarbage(\"%s\") is not available to lumis scripts (only \"count\": the runtime "
-                             "runs the collector)",
+        return luaL_error(L,
+                          "collectgarbage(\"%s\") is not available to lumis scripts (only \"count\": the runtime "
+                          "runs the collector)",
                           option);
     lua_pushnumber(L, lua_gc(L, LUA_GCCOUNT, 0) + lua_gc(L, LUA_GCCOUNTB, 0) / 1024.0);
     return 1;

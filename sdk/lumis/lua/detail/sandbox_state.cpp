@@ -111,11 +111,10 @@ void prepareTripMessages(lua_State* L, const SandboxLimits& limits)
 {
     const std::string instructions = "instruction budget exceeded (a callback may run " +
                                      std::to_string(limits.instructions_per_callback) + " instructions)";
-    const std::string time =
-        "time limit exceeded (a callback may run " + std::to_string(limits.time_per_callback.count()) + " ms)";
-    const std::string memory = "memory limit exceeded (the scripts may use " +
-                               std::to_string(limits.memory_bytes >> 10) + " KiB together, one block " +
-                               std::to_string(limits.max_allocation_bytes >> 10) + " KiB)";
+    const std::string time = "time limit exceeded (a callback may run " +
+                             std::to_string(limits.time_per_callback.count()) + " ms)";
+    const std::string memory = "memory limit exceeded (the scripts may use " + std::to_string(limits.memory_bytes >> 10) +
+                               " KiB together, one block " + std::to_string(limits.max_allocation_bytes >> 10) + " KiB)";
     lua_pushlstring(L, instructions.data(), instructions.size());
     lua_rawsetp(L, LUA_REGISTRYINDEX, &instructions_message_key);
     lua_pushlstring(L, time.data(), time.size());

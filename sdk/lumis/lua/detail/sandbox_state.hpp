@@ -39,9 +39,9 @@ struct SandboxState {
     std::uint64_t instruction_limit = 0; // 0 outside a metered call: any script work trips
     std::chrono::steady_clock::time_point deadline;
     TripReason tripped = TripReason::None;
-    int trip_line = 0;            // where it tripped, when known
-    char trip_source[128] = {0};  // short_src of that function
-    int error_line = 0;           // the innermost Lua line when the error handler ran
+    int trip_line = 0;           // where it tripped, when known
+    char trip_source[128] = {0}; // short_src of that function
+    int error_line = 0;          // the innermost Lua line when the error handler ran
 
     // The threads now inside coroutine.resume, so a trip can reach every running one.
     std::array<lua_State*, kMaxResumeDepth> resuming{};

@@ -9,8 +9,7 @@
 namespace lumis::lua_detail {
 namespace {
 
-constexpr const char* kTableHolds =
-    "it holds on_start, on_update, on_lights_changed, on_event, on_reload, on_destroy and properties";
+constexpr const char* kTableHolds = "it holds on_start, on_update, on_lights_changed, on_event, on_reload, on_destroy and properties";
 
 // Host code that throws: the stack goes back to where it was unless the work is kept.
 class StackRestore {
@@ -128,9 +127,9 @@ PropertyDeclaration readProperty(lua_State* L, const std::string& name, int inde
 
     switch (property.type) {
     case PropertyType::Number:
-        property.default_value = default_index ? numberField(L, *default_index, where, "default")
-                                               : std::clamp(0.0, property.min.value_or(-HUGE_VAL),
-                                                            property.max.value_or(HUGE_VAL));
+        property.default_value = default_index
+                                     ? numberField(L, *default_index, where, "default")
+                                     : std::clamp(0.0, property.min.value_or(-HUGE_VAL), property.max.value_or(HUGE_VAL));
         break;
     case PropertyType::Boolean:
         if (default_index && lua_type(L, *default_index) != LUA_TBOOLEAN)

@@ -6,6 +6,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 
@@ -84,7 +85,7 @@ ScriptError LuaRuntime::Impl::describeFailure(int status, const LoadedScript& ow
         error.message = lua_tostring(L, -1);
         lua_pop(L, 1);
         error.line = sandbox->trip_line > 0 && owner.short_source == sandbox->trip_source ? sandbox->trip_line
-                                                                                           : sandbox->error_line;
+                                                                                          : sandbox->error_line;
     } else if (status == LUA_ERRMEM) {
         error.kind = ScriptErrorKind::Memory;
         error.message = "not enough memory (the system refused an allocation)";
@@ -179,9 +180,14 @@ ReloadReport LuaRuntime::Impl::reload(ScriptId id)
     owner.error.reset();
     report.reloaded.push_back(id);
 
-    for (auto& [instance_id, instance] : instances) {
-        if (instance.script != id)
-            continue;
+    // Ids first: an on_reload's binding may create instances (the map may rehash).
+    std::vector<InstanceId> of_script;
+    for (const auto& [instance_id, instance] : instances)
+        if (instance.script == id)
+            of_script.push_back(instance_id);
+    std::sort(of_script.begin(), of_script.end());
+    for (const InstanceId instance_id : of_script) {
+        ScriptInstance& instance = instances.at(instance_id);
         // old_state: a shallow copy of self from before; self itself goes on (state survives).
         lua_newtable(L);
         pushSelf(instance);
@@ -197,7 +203,8 @@ ReloadReport LuaRuntime::Impl::reload(ScriptId id)
         instance.paused = false;
         instance.error.reset();
         if (replaced && owner.callbacks[static_cast<std::size_t>(ScriptCallback::Reload)]) {
-            const ScriptValue state([old_state](LuaCall& call) { lua_rawgeti(call.state(), LUA_REGISTRYINDEX, old_state); });
+            const ScriptValue state(
+                [old_state](LuaCall& call) { lua_rawgeti(call.state(), LUA_REGISTRYINDEX, old_state); });
             CallOutcome outcome = call(instance_id, ScriptCallback::Reload, std::span<const ScriptValue>(&state, 1));
             if (outcome.error)
                 report.errors.push_back(std::move(*outcome.error));
