@@ -97,6 +97,29 @@ TEST(BehaviourReload, AScriptThatNeverLoadedStartsOnceItDoes)
     EXPECT_EQ(printed(host), std::vector<std::string>{"start"}); // a first start, not a reload
 }
 
+// on_reload runs inside the runtime's reload, outside any node's frame: nodes.self() says so, and
+// the node kept in self from on_start is the way.
+TEST(BehaviourReload, OnReloadUsesTheNodeKeptInSelf)
+{
+    ScriptScene s;
+    const char* text = R"(return {
+        on_start = function(self) self.node = nodes.self() end,
+        on_reload = function(self) print("kept", self.node:name()); nodes.self() end,
+    })";
+    const std::string script = s.write("keeper.lua", text);
+    s.add("lamp", script);
+    BehaviourHost host(s.doc);
+    host.update(0.1);
+    s.write("keeper.lua", std::string(text) + "\n");
+    host.update(0.1);
+    EXPECT_EQ(printed(host), std::vector<std::string>{"kept\tlamp"});
+    ASSERT_EQ(host.errors().size(), 1u);
+    EXPECT_NE(host.errors()[0].text.find("nodes.self: no node's callback is running (at a script's top level and in "
+                                         "on_reload there is none: keep self.node = nodes.self() from on_start)"),
+              std::string::npos)
+        << errorsOf(host);
+}
+
 TEST(BehaviourReload, OffWhenTheOptionSaysSo)
 {
     ScriptScene s;

@@ -6,7 +6,7 @@
 //   BehaviourHost host(doc);
 //   for (;;) {
 //       host.setEstimate(outputs.estimate);     // the live estimate, when it changed
-//       host.postEvent(BehaviourEvent::pointer(PointerKind::Down, x, y));
+//       host.postEvent(BehaviourEvent::pointerEvent(PointerKind::Down, x, y));
 //       const BehaviourFrameStats stats = host.update(1.0 / 30.0);
 //   }
 //

@@ -268,7 +268,8 @@ std::vector<LuaFunction> nodesLibrary(BindingContext& ctx, const HandleTypes& ty
         {"self",
          [c, t](LuaCall& call) {
         if (c->current_node == kNoNode)
-            throw Error(call.functionName() + ": no node's callback is running");
+            throw Error(call.functionName() + ": no node's callback is running (at a script's top level and in on_reload "
+                                              "there is none: keep self.node = nodes.self() from on_start)");
         call.pushHandle(t->node, c->current_node);
          }},
         {"find", [c, t](LuaCall& call) { pushNodeOrNil(call, *t, c->doc().findByName(call.string(1))); }},
