@@ -120,6 +120,10 @@ const Hostile kHostile[] = {
      ScriptErrorKind::Budget, "instruction budget exceeded"},
     {"LongConcatLoop", "local s = ('x'):rep(1e6) while true do local t = s .. s end", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
+    {"PacksizeLoop", "local f = ('i4'):rep(1e5) while true do string.packsize(f) end", ScriptErrorKind::Budget,
+     "instruction budget exceeded"},
+    {"TonumberLoop", "local s = (' '):rep(1e6) while true do tonumber(s) end", ScriptErrorKind::Budget,
+     "instruction budget exceeded"},
     {"SortHuge", "local t = {} for i = 1, 1e6 do t[i] = -i end table.sort(t)", ScriptErrorKind::Budget,
      "instruction budget exceeded"},
 };

@@ -167,6 +167,9 @@ const Agreement kCharged[] = {
     {R"lua(utf8.len("häh"))lua", "3"},
     {R"lua(utf8.codepoint("häh", 1, -1))lua", "104|228|104"},
     {R"lua(utf8.offset("häh", 3))lua", "4"},
+    {R"lua(string.packsize("i4i8"))lua", "12"},
+    {R"lua(string.unpack("i4", string.pack("i4", 7)))lua", "7|5"},
+    {R"lua(tonumber("0x10"), tonumber("  12  "), tonumber("z", 36), tonumber({}))lua", "16|12|35|nil"},
 };
 INSTANTIATE_TEST_SUITE_P(Charged, AgreesWithLua, ::testing::ValuesIn(kCharged));
 

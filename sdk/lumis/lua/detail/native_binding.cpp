@@ -147,13 +147,18 @@ HandleType registerHandleType(lua_State* L, const std::string& name, std::vector
     return type;
 }
 
-// LuaCall's handle operations live here, beside the metatables they use.
+namespace {
+
 void pushHandleMetatable(lua_State* L, HandleType type)
 {
     lua_rawgetp(L, LUA_REGISTRYINDEX, &handle_metatables_key);
     lua_rawgeti(L, -1, type.index + 1);
     lua_remove(L, -2);
 }
+
+} // namespace
+
+// LuaCall's handle operations live here, beside the metatables they use.
 
 std::uint64_t* handleBlock(lua_State* L, int index, HandleType type)
 {

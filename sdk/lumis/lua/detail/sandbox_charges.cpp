@@ -110,6 +110,15 @@ std::uint64_t scanCost(lua_State* L)
     return 1 + length / 16;
 }
 
+// tonumber scans a string argument (no allocation pays for it).
+std::uint64_t toNumberCost(lua_State* L)
+{
+    std::size_t length = 0;
+    if (lua_type(L, 1) == LUA_TSTRING)
+        lua_tolstring(L, 1, &length);
+    return 1 + length / 64;
+}
+
 void replace(lua_State* L, int table, const char* name, lua_CFunction wrapper)
 {
     lua_getfield(L, table, name);
@@ -119,13 +128,18 @@ void replace(lua_State* L, int table, const char* name, lua_CFunction wrapper)
 
 } // namespace
 
-void installChargedFunctions(lua_State* L, int string_table, int table_table, int utf8_table)
+void installChargedFunctions(lua_State* L, int base_table, int string_table, int table_table, int utf8_table)
 {
+    base_table = lua_absindex(L, base_table);
     string_table = lua_absindex(L, string_table);
     table_table = lua_absindex(L, table_table);
     utf8_table = lua_absindex(L, utf8_table);
     replace(L, string_table, "rep", charged<repCost>);
     replace(L, string_table, "byte", charged<byteCost>);
+    replace(L, string_table, "pack", charged<scanCost>); // the format is scanned, arguments or not
+    replace(L, string_table, "packsize", charged<scanCost>);
+    replace(L, string_table, "unpack", charged<scanCost>);
+    replace(L, base_table, "tonumber", charged<toNumberCost>);
     replace(L, table_table, "insert", charged<insertCost>);
     replace(L, table_table, "remove", charged<removeCost>);
     replace(L, table_table, "move", charged<moveCost>);

@@ -14,8 +14,8 @@ int sandboxCoroutineClose(lua_State* L); // upvalue 1: Lua's coroutine.close
 
 // Replaces, in the library tables at the given indices, each function whose work grows with its
 // arguments by one that charges that work to the budget first and then runs Lua's own:
-// string.rep (also capped), string.byte, table.concat/insert/remove/move/unpack/sort,
-// utf8.len/codepoint/offset.
-void installChargedFunctions(lua_State* L, int string_table, int table_table, int utf8_table);
+// string.rep (also capped), string.byte/pack/packsize/unpack, table.concat/insert/remove/move/
+// unpack/sort, utf8.len/codepoint/offset, and tonumber in the base functions.
+void installChargedFunctions(lua_State* L, int base_table, int string_table, int table_table, int utf8_table);
 
 } // namespace lumis::lua_detail

@@ -220,7 +220,6 @@ void openSandboxLibraries(lua_State* L)
     setFunction(L, base, "collectgarbage", sandboxCollectgarbage);
     pushXpcall(L, real_table);
     lua_setfield(L, base, "xpcall");
-    lua_rawsetp(L, LUA_REGISTRYINDEX, &base_key);
 
     // string: the bounded matcher, the charged rep and byte, no dump.
     pushCopy(L, real_string, kRemovedString, std::size(kRemovedString));
@@ -231,7 +230,7 @@ void openSandboxLibraries(lua_State* L)
     setFunction(L, string, "gsub", boundedGsub);
     pushCopy(L, real_table);
     pushCopy(L, real_utf8);
-    installChargedFunctions(L, string, string + 1, string + 2);
+    installChargedFunctions(L, base, string, string + 1, string + 2);
     // Methods on strings ("x"):rep(n) use this table too, and nobody may change it: the string
     // metatable is shared by every script.
     lua_pushliteral(L, "");
@@ -245,6 +244,7 @@ void openSandboxLibraries(lua_State* L)
     addLibrary(L, LUA_TABLIBNAME);
     addLibrary(L, LUA_STRLIBNAME);
     addAbsentMetatable(L, LUA_STRLIBNAME);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &base_key);
 
     pushCopy(L, real_math);
     addLibrary(L, LUA_MATHLIBNAME);
