@@ -13,4 +13,8 @@ if(LUMIS_BUILD_SCENE)
   target_sources(lumis PRIVATE render_command.cpp)
   target_link_libraries(lumis PRIVATE lumis::scene)
   target_compile_definitions(lumis PRIVATE LUMIS_HAVE_SCENE LUMIS_MATERIALS_DIR="${PROJECT_SOURCE_DIR}/materials")
+  # `lumis run`: a scene's Lua behaviours (lumis::lua sits on the scene layer).
+  target_sources(lumis PRIVATE run_command.cpp)
+  target_link_libraries(lumis PRIVATE lumis::lua)
+  target_compile_definitions(lumis PRIVATE LUMIS_HAVE_LUA)
 endif()

@@ -79,5 +79,6 @@ RunCommand declarePlanes(CommandOptions& options);
 RunCommand declareMesh(CommandOptions& options);
 RunCommand declareCompare(CommandOptions& options);
 RunCommand declareRender(CommandOptions& options); // with the scene layer
+RunCommand declareRun(CommandOptions& options);    // with the scene layer (lumis::lua)
 
 } // namespace lumis::cli

@@ -3,10 +3,6 @@
 
 namespace lumis::cli {
 
-#ifdef LUMIS_HAVE_LUA
-RunCommand declareRun(CommandOptions& options); // run_command.cpp (belongs in command.hpp)
-#endif
-
 namespace {
 constexpr Command kCommands[] = {
     {"lights", "detect the light sources in an equirectangular panorama (EXR, HDR, PNG, JPEG)", declareLights},

@@ -112,6 +112,10 @@ if(LUMIS_BUILD_SCENE)
   add_executable(lumis_lua_tests ${LUMIS_LUA_TESTS})
   target_link_libraries(lumis_lua_tests PRIVATE lumis::lua lumis_test_support GTest::gtest_main lumis_warnings)
   gtest_discover_tests(lumis_lua_tests DISCOVERY_TIMEOUT 60)
+  # `lumis run` as a user runs it; RENDER=ON checks --render-out too (a GL context: label gl).
+  add_test(NAME cli.run COMMAND ${CMAKE_COMMAND} -DLUMIS=$<TARGET_FILE:lumis> -DSOURCE=${PROJECT_SOURCE_DIR}
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run -DRENDER=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/lua/scripts/check_run_cli.cmake)
+  set_tests_properties(cli.run PROPERTIES TIMEOUT ${LUMIS_SLOW_TEST_TIMEOUT} LABELS gl)
 endif()
 if(LUMIS_BUILD_SCENE)
   add_test(NAME install.embedding_sample COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
