@@ -275,6 +275,22 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
         throw Error("material '" + material.name + "' (" + material.file + "): program does not link:\n" + log);
 }
 
+void applyParameter(osg::StateSet& state, const MaterialParameter& p, const ParameterValue& value)
+{
+    const glm::dvec4& v = value.value;
+    const std::string uniform = kParameterUniformPrefix + p.name;
+    switch (p.type) {
+    case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
+    case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
+    case ParameterType::Bool: state.getOrCreateUniform(uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
+    case ParameterType::Color:
+    case ParameterType::Vec3:
+        state.getOrCreateUniform(uniform, osg::Uniform::FLOAT_VEC3)
+            ->set(osg::Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
+        break;
+    }
+}
+
 void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
                      const std::map<std::string, ParameterValue>& values)
 {
@@ -295,17 +311,7 @@ void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
     for (const MaterialParameter& p : material.parameters) {
         const auto it = values.find(p.name);
         const glm::dvec4 v = it != values.end() ? it->second.value : p.default_value.value;
-        const std::string uniform = kParameterUniformPrefix + p.name;
-        switch (p.type) {
-        case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
-        case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
-        case ParameterType::Bool: state.getOrCreateUniform(uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
-        case ParameterType::Color:
-        case ParameterType::Vec3:
-            state.getOrCreateUniform(uniform, osg::Uniform::FLOAT_VEC3)
-                ->set(osg::Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
-            break;
-        }
+        applyParameter(state, p, ParameterValue{v});
     }
 }
 

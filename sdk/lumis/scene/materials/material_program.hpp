@@ -56,6 +56,9 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
 
 // Sets the uniform u_<name> of every parameter on `state`, and kNormalMapSampler with a flat
 // normal texture on kNormalMapTextureUnit (a glTF normal map below `state` replaces it).
+// One parameter's uniform (u_<name>, of its type), as applyParameters sets it: a view updates a
+// single edited parameter with it.
+void applyParameter(osg::StateSet& state, const MaterialParameter& parameter, const ParameterValue& value);
 void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
                      const std::map<std::string, ParameterValue>& values);
 

@@ -110,7 +110,7 @@ void SceneView::Impl::applySettings(bool force)
             stats.uniforms_set += static_cast<int>(lambert->parameters.size());
             floor->setStateSet(state);
         } else if (const MaterialParameter* albedo = lambert->find("albedo")) {
-            view_detail::setParameterUniform(*floor->getOrCreateStateSet(), *albedo, values.at("albedo"));
+            applyParameter(*floor->getOrCreateStateSet(), *albedo, values.at("albedo"));
             ++stats.uniforms_set;
         }
     }
@@ -313,7 +313,7 @@ void SceneView::Impl::setParameter(const Node& n, ViewNode& view, const std::str
         problem(describe(n) + " material: " + e.what());
         return;
     }
-    view_detail::setParameterUniform(*state, *p, value);
+    applyParameter(*state, *p, value);
     ++stats.uniforms_set;
     if (set != n.material->parameters.end())
         view.material->parameters[key] = set->second;

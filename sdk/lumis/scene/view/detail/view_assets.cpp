@@ -26,22 +26,6 @@ std::set<std::string> drawnVariant(const MaterialDefinition& material, const std
     return defines;
 }
 
-void setParameterUniform(osg::StateSet& state, const MaterialParameter& p, const ParameterValue& value)
-{
-    const glm::dvec4& v = value.value;
-    const std::string uniform = kParameterUniformPrefix + p.name;
-    switch (p.type) {
-    case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
-    case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
-    case ParameterType::Bool: state.getOrCreateUniform(uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
-    case ParameterType::Color:
-    case ParameterType::Vec3:
-        state.getOrCreateUniform(uniform, osg::Uniform::FLOAT_VEC3)
-            ->set(osg::Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
-        break;
-    }
-}
-
 osg::ref_ptr<osg::Node> ModelCache::acquire(const std::string& path, int& loaded)
 {
     auto it = models_.find(path);

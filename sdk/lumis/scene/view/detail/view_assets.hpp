@@ -26,7 +26,6 @@ osg::Matrixd localMatrix(const Transform& transform);
 std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant);
 
 // Writes the uniform of one parameter (u_<name>) on `state`.
-void setParameterUniform(osg::StateSet& state, const MaterialParameter& parameter, const ParameterValue& value);
 
 // Models by file, shared while a node uses them; a file no node uses any more is dropped.
 class ModelCache {
