@@ -115,6 +115,24 @@ TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
     const std::string directive = writeFile(dir, "dir.yml", "image_width: 640\n%YAML:1.0\n");
     EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(directive); }), "line 2: a '%' directive"));
 
+    // Nor on this one (331 bytes found by fuzzing, minimised): a line that dedents to a column no
+    // open block has. Dedents that land on an open level, and sequences at their key's column, read.
+    const std::string dedent = writeFile(dir, "dedent.yml", "%YAML:1.0\n g: 9\nab:  -\nc: 1");
+    const std::string dedent_error = errorOf([&] { lumis::readDualFisheyeCalibration(dedent); });
+    EXPECT_TRUE(contains(dedent_error, "dedent.yml': line 3: indented 0 spaces, which matches no enclosing block level"))
+        << dedent_error;
+    // And a block line that is neither a key nor an entry: "ab  -" above, "   pp --" in another find.
+    const std::string bare = writeFile(dir, "bare.yml", "%YAML:1.0\nk:\n   pp --\n");
+    const std::string bare_error = errorOf([&] { lumis::readCameraIntrinsics(bare); });
+    EXPECT_TRUE(contains(bare_error, "bare.yml': line 3: neither 'key: value' nor a '- ' entry")) << bare_error;
+    const std::string half = writeFile(dir, "half.yml", "%YAML:1.0\na:\n    b: 1\n  c: 2\n");
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(half); }), "line 4: indented 2 spaces"));
+    const std::string good = writeFile(dir, "good.yml", "%YAML:1.0\n---\nimage_width: 640\nlist:\n- 1\n- 2\n"
+                                                        "m:\n  - a: 1\n    b: 2\n  - [ 3,\n 4 ]\nimage_height: 480\n");
+    const std::string good_error = errorOf([&] { lumis::readCameraIntrinsics(good); });
+    EXPECT_FALSE(contains(good_error, "block level")) << good_error;
+    EXPECT_TRUE(contains(good_error, "good.yml")) << good_error; // it reads, then lacks camera_matrix
+
     const std::string huge = writeFile(dir, "huge.yml", "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
                                                         "camera_matrix: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n"
                                                         "   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n");

@@ -10,6 +10,7 @@
 #include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <sys/stat.h>
 
 #include <cstdint>
@@ -240,6 +241,25 @@ TEST(GltfHostile, ImageInABufferViewPastItsBufferIsRefusedBeforeItIsRead) {
     const std::string message = loadError(dir, "image_view.gltf", json);
     EXPECT_TRUE(contains(message, "image_view.gltf")) << message;
     EXPECT_TRUE(contains(message, "image 0 lies in bufferView 1, which runs past its buffer")) << message;
+}
+
+TEST(GltfHostile, ImagesTogetherPastTheTotalPixelLimitAreRefusedBeforeTheNextIsDecoded) {
+    // Three real 64x64 PNGs (4096 px each) under a limit of 10000: the third is refused.
+    std::vector<unsigned char> png;
+    ASSERT_TRUE(cv::imencode(".png", cv::Mat(64, 64, CV_8UC4, cv::Scalar(10, 20, 30, 255)), png));
+    const std::string uri = "data:image/png;base64," + base64(png);
+    std::string json = texturedAsset(uri);
+    const std::string one = R"({"uri": ")" + uri + R"("})";
+    json.replace(json.find(one), one.size(), one + ", " + one + ", " + one);
+    TempDir dir;
+    lumis::GltfLoadOptions limited;
+    limited.max_total_image_pixels = 10000;
+    const std::string message = loadError(dir, "three_images.gltf", json, limited);
+    EXPECT_TRUE(contains(message, "three_images.gltf")) << message;
+    EXPECT_TRUE(contains(message, "image 2 brings the images' pixels to more than the limit of 10000 in all")) << message;
+    limited.max_total_image_pixels = 3 * 4096;
+    EXPECT_NO_THROW(lumis::loadGltf((dir / "three_images.gltf").string(), limited));
+    EXPECT_EQ(lumis::GltfLoadOptions{}.max_total_image_pixels, lumis::kMaxGltfTotalImagePixels);
 }
 
 TEST(GltfHostile, ImageThatIsNeitherPngNorJpegIsRefused) {

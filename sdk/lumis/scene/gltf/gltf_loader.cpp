@@ -579,7 +579,8 @@ struct ResourceAccess {
     std::string asset_folder;
     bool allow_outside = false;
     std::string refused; // the first refusal, reported as the load's error
-    std::uint64_t image_pixels = 0; // declared so far, against kMaxGltfTotalImagePixels
+    std::uint64_t image_pixels = 0; // declared so far, against max_image_pixels
+    std::uint64_t max_image_pixels = kMaxGltfTotalImagePixels;
     const tinygltf::Model* model = nullptr;
     std::string file;    // for messages
 
@@ -662,9 +663,9 @@ bool loadCheckedImage(tinygltf::Image* image, const int index, std::string* err,
     // A PNG of 8192² black pixels compresses to a few hundred KB: the images of a small file
     // could otherwise add up to many gigabytes.
     access.image_pixels += declared.width * declared.height;
-    if (access.image_pixels > kMaxGltfTotalImagePixels) {
-        return refuse("brings the images' pixels to more than the limit of " + std::to_string(kMaxGltfTotalImagePixels) +
-                      " in all");
+    if (access.image_pixels > access.max_image_pixels) {
+        return refuse("brings the images' pixels to more than the limit of " + std::to_string(access.max_image_pixels) +
+                      " in all (GltfLoadOptions::max_total_image_pixels)");
     }
     return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
 }
@@ -702,6 +703,7 @@ osg::ref_ptr<osg::Node> loadGltf(const std::string& path, const GltfLoadOptions&
     access.asset_folder = std::filesystem::path(path).parent_path().string();
     if (access.asset_folder.empty()) access.asset_folder = ".";
     access.allow_outside = options.allow_outside_asset_folder;
+    access.max_image_pixels = options.max_total_image_pixels;
     access.model = &model;
     access.file = path;
     parser.SetFsCallbacks(tinygltf::FsCallbacks{&resourceExists, &resourcePathAsIs, &readResource, &refuseWriting, &access});

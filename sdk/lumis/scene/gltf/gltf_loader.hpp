@@ -14,15 +14,6 @@
 
 namespace lumis {
 
-struct GltfLoadOptions {
-    bool z_up = true;               // rotate Y-up assets to Z-up at the root
-    bool generate_tangents = true;  // MikkTSpace-like per-vertex tangents when the asset has none
-    // Buffer and image URIs are files in the asset's folder (or below it) unless this is set:
-    // "../x", absolute paths and links that lead out of the folder are refused. data: URIs are
-    // always read. Devices, FIFOs and folders are refused either way.
-    bool allow_outside_asset_folder = false;
-};
-
 // Limits on what a glTF file may ask for (docs/reliability.md). Past one, loading throws
 // lumis::Error naming the file and the limit: hostile input never allocates without bound.
 inline constexpr std::uintmax_t kMaxGltfFileBytes = std::uintmax_t{1} << 30;     // .gltf or .glb, 1 GiB
@@ -37,6 +28,18 @@ inline constexpr std::size_t kMaxGltfIndices = std::size_t{1} << 27;            
 inline constexpr std::uint64_t kMaxGltfImagePixels = std::uint64_t{1} << 26;      // 67 M (8192²) per image
 inline constexpr std::uint32_t kMaxGltfImageSide = 16384;                          // pixels, either side
 inline constexpr std::uint64_t kMaxGltfTotalImagePixels = std::uint64_t{1} << 28; // 268 M in all images (1 GiB RGBA8)
+
+struct GltfLoadOptions {
+    bool z_up = true;               // rotate Y-up assets to Z-up at the root
+    bool generate_tangents = true;  // MikkTSpace-like per-vertex tangents when the asset has none
+    // Buffer and image URIs are files in the asset's folder (or below it) unless this is set:
+    // "../x", absolute paths and links that lead out of the folder are refused. data: URIs are
+    // always read. Devices, FIFOs and folders are refused either way.
+    bool allow_outside_asset_folder = false;
+    // The pixels all of the file's images may declare together; past it the load is refused
+    // before the next image is decoded.
+    std::uint64_t max_total_image_pixels = kMaxGltfTotalImagePixels;
+};
 
 // Loads the default scene (or the first). Throws lumis::Error naming the file and what is wrong
 // (missing file, malformed JSON, truncated binary, missing buffer, unsupported primitive, a node

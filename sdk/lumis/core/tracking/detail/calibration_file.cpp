@@ -33,15 +33,48 @@ int xmlDepth(std::string_view t)
     return deepest;
 }
 
+// Whether a block line's content (after its indentation and "- " entries) starts as a mapping
+// key ("key:" then a blank or the line's end, the key plain or quoted) or a flow collection.
+bool startsWithKey(std::string_view rest)
+{
+    if (rest.empty())
+        return false;
+    std::size_t k = 0;
+    if (rest[0] == '[' || rest[0] == '{')
+        return true;
+    if (rest[0] == '"' || rest[0] == '\'') {
+        k = rest.find(rest[0], 1);
+        if (k == std::string_view::npos)
+            return false;
+        ++k;
+    }
+    for (; k < rest.size() && rest[k] != '\n'; ++k) {
+        if (rest[k] == '#' && k > 0 && isBlank(rest[k - 1]))
+            return false;
+        if (rest[k] == ':')
+            return k > 0 && (k + 1 == rest.size() || isBlank(rest[k + 1]));
+    }
+    return false;
+}
+
+struct YamlScan {
+    int depth = 0;
+    std::string problem; // the first line OpenCV's parser cannot be trusted with; "" when none
+};
+
 // YAML and JSON: flow depth ({ [) plus, for each line, the block levels open at its indentation
-// and the "- " entries that start it.
-int yamlDepth(std::string_view t)
+// and the "- " entries that start it. OpenCV's parser loops forever on some malformed block
+// lines (fuzzing found "%YAML:1.0\n g: 9\nab  -\nc" and "   pp --" lines), so a block line must
+// be a key or a "- " entry, and a line less indented than the level it closes must land on an
+// open level (YAML's rule); the first line that breaks either is reported.
+YamlScan scanYaml(std::string_view t)
 {
     std::vector<std::size_t> block; // indentation columns of the open block levels
     int flow = 0, deepest = 0;
+    std::string problem;
     char quote = '\0';
     std::size_t i = 0;
-    while (i < t.size()) {
+    for (int line = 1; i < t.size(); ++line) {
         // Start of a line (outside flow and quotes): indentation and leading "- " entries.
         std::size_t column = 0;
         if (flow == 0 && quote == '\0') {
@@ -49,11 +82,21 @@ int yamlDepth(std::string_view t)
                 ++i;
                 ++column;
             }
-            const bool content = i < t.size() && t[i] != '\n' && t[i] != '\r' && t[i] != '#';
+            const bool directive = column == 0 && (t.substr(i).starts_with('%') || t.substr(i).starts_with("---"));
+            const bool content = i < t.size() && t[i] != '\n' && t[i] != '\r' && t[i] != '#' && !directive;
             if (content) {
-                while (!block.empty() && block.back() >= column)
+                bool closed = false;
+                while (!block.empty() && block.back() > column) {
+                    block.pop_back();
+                    closed = true;
+                }
+                if (closed && (block.empty() || block.back() != column) && problem.empty())
+                    problem = "line " + std::to_string(line) + ": indented " + std::to_string(column) +
+                              " spaces, which matches no enclosing block level";
+                if (!block.empty() && block.back() == column)
                     block.pop_back();
                 block.push_back(column);
+                bool entry = false;
                 while (i + 1 < t.size() && t[i] == '-' && isBlank(t[i + 1])) {
                     i += 1;
                     ++column;
@@ -62,7 +105,12 @@ int yamlDepth(std::string_view t)
                         ++column;
                     }
                     block.push_back(column);
+                    entry = true;
                 }
+                if (!entry && !startsWithKey(t.substr(i)) && problem.empty())
+                    problem = "line " + std::to_string(line) +
+                              ": neither 'key: value' nor a '- ' entry (calibration files keep to the YAML "
+                              "OpenCV writes: no plain scalars spread over lines)";
                 deepest = std::max(deepest, static_cast<int>(block.size()));
             }
         }
@@ -89,7 +137,7 @@ int yamlDepth(std::string_view t)
         }
         ++i; // the newline
     }
-    return deepest;
+    return {deepest, problem};
 }
 
 // OpenCV's YAML parser loops forever on some malformed multi-document text (a 177-byte file found
@@ -132,7 +180,7 @@ int markupNestingDepth(std::string_view text)
     const std::size_t first = text.find_first_not_of(" \t\r\n");
     if (first != std::string_view::npos && text[first] == '<')
         return xmlDepth(text);
-    return yamlDepth(text);
+    return scanYaml(text).depth;
 }
 
 void openCalibrationFile(const std::string& path, std::string_view what, cv::FileStorage& fs)
@@ -148,6 +196,8 @@ void openCalibrationFile(const std::string& path, std::string_view what, cv::Fil
     const std::size_t first = bytes.find_first_not_of(" \t\r\n");
     if (bytes[first] != '<' && bytes[first] != '{') {
         if (const std::string problem = yamlDocumentProblem(bytes); !problem.empty())
+            throw Error("cannot read the " + name + ": " + problem);
+        if (const std::string problem = scanYaml(bytes).problem; !problem.empty())
             throw Error("cannot read the " + name + ": " + problem);
     }
     const int depth = markupNestingDepth(bytes);
