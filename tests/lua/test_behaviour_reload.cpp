@@ -41,6 +41,29 @@ TEST(BehaviourReload, AnEditedScriptReloadsAndKeepsItsState)
                                                        "reloaded from\t2", "v2\t12", "v2\t12", "v2\t22", "v2\t22"}));
 }
 
+TEST(BehaviourReload, OnReloadKnowsItsNode)
+{
+    // The runtime calls on_reload itself; nodes.self() and the log still name the instance's node.
+    ScriptScene s;
+    const std::string script = s.write("named.lua", "return { on_update = function(self) end }");
+    s.add("a", script);
+    const NodeId b = s.add("b", script);
+    BehaviourHost host(s.doc);
+    host.update(0.1);
+    s.write("named.lua", R"(return {
+    on_reload = function(self) print("reloaded", nodes.self():name()) end,
+})");
+    host.update(0.1);
+    ASSERT_EQ(host.errors().size(), 0u) << errorsOf(host);
+    EXPECT_EQ(printed(host), (std::vector<std::string>{"reloaded\ta", "reloaded\tb"}));
+    EXPECT_EQ(host.log().back().node, b);
+    // At a script's top level there is still no node.
+    s.write("named.lua", "local n = nodes.self()\nreturn {}");
+    host.update(0.1);
+    ASSERT_EQ(host.errors().size(), 1u);
+    EXPECT_NE(host.errors()[0].text.find("no node's callback is running"), std::string::npos) << host.errors()[0].text;
+}
+
 TEST(BehaviourReload, ASyntaxErrorKeepsTheOldVersionRunning)
 {
     ScriptScene s;
@@ -95,29 +118,6 @@ TEST(BehaviourReload, AScriptThatNeverLoadedStartsOnceItDoes)
     host.update(0.1);
     EXPECT_TRUE(host.instanceOf(node));
     EXPECT_EQ(printed(host), std::vector<std::string>{"start"}); // a first start, not a reload
-}
-
-// on_reload runs inside the runtime's reload, outside any node's frame: nodes.self() says so, and
-// the node kept in self from on_start is the way.
-TEST(BehaviourReload, OnReloadUsesTheNodeKeptInSelf)
-{
-    ScriptScene s;
-    const char* text = R"(return {
-        on_start = function(self) self.node = nodes.self() end,
-        on_reload = function(self) print("kept", self.node:name()); nodes.self() end,
-    })";
-    const std::string script = s.write("keeper.lua", text);
-    s.add("lamp", script);
-    BehaviourHost host(s.doc);
-    host.update(0.1);
-    s.write("keeper.lua", std::string(text) + "\n");
-    host.update(0.1);
-    EXPECT_EQ(printed(host), std::vector<std::string>{"kept\tlamp"});
-    ASSERT_EQ(host.errors().size(), 1u);
-    EXPECT_NE(host.errors()[0].text.find("nodes.self: no node's callback is running (at a script's top level and in "
-                                         "on_reload there is none: keep self.node = nodes.self() from on_start)"),
-              std::string::npos)
-        << errorsOf(host);
 }
 
 TEST(BehaviourReload, OffWhenTheOptionSaysSo)

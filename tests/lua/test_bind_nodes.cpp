@@ -274,13 +274,14 @@ TEST(BindNodes, SelfOutsideACallbackAndWrongHandleTypes)
     s.add("wrong", s.write("wrong.lua", onStart("local m = nodes.self(); m.name(42)")));
     const NodeId ball = s.add("ball");
     s.setMaterial(ball);
-    s.add("swap", s.write("swap.lua", onStart("local m = nodes.find('ball'):material(); m.get(node, 'albedo')")));
+    s.add("swap", s.write("swap.lua", onStart("local m = nodes.find('ball'):material(); m.get(nodes.self(), 'albedo')")));
     BehaviourHost host(s.doc);
     host.update(0.1);
     const std::string errors = errorsOf(host);
     ASSERT_EQ(host.errors().size(), 2u) << errors;
     EXPECT_NE(errors.find("bad argument #1 to 'node:name' (node expected, got number)"), std::string::npos) << errors;
-    EXPECT_NE(errors.find("swap.lua:3: error: bad argument #1 to 'material:get' (material expected"), std::string::npos)
+    EXPECT_NE(errors.find("swap.lua:3: error: bad argument #1 to 'material:get' (material expected, got a node)"),
+              std::string::npos)
         << errors;
 }
 

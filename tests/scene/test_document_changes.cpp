@@ -172,4 +172,29 @@ TEST_F(Changes, AListenerMayApplyACommandOfItsOwn)
     doc.unsubscribe(follow);
 }
 
+TEST_F(Changes, AListenerThatThrowsStopsNeitherTheOthersNorTheCommand)
+{
+    const NodeId a = add("a");
+    std::vector<std::string> failures;
+    doc.setListenerErrorHandler([&](const std::string& m) { failures.push_back(m); });
+    doc.unsubscribe(handle);
+    const int thrower = doc.subscribe([](const Change&) { throw Error("view broke"); });
+    handle = doc.subscribe([this](const Change& c) { seen.push_back(c); }); // after the thrower
+    const int odd = doc.subscribe([](const Change&) { throw 42; });
+    seen.clear();
+    Transform t;
+    t.position = {2, 0, 0};
+    EXPECT_NO_THROW(stack.execute(std::make_unique<SetTransform>(a, t)));
+    EXPECT_EQ(seen, (C{{ChangeKind::Transform, a, {}}}));
+    EXPECT_EQ(failures, (std::vector<std::string>{"a scene document listener failed: view broke",
+                                                  "a scene document listener failed: an exception that is not a "
+                                                  "std::exception"}));
+    // The command was recorded: it undoes.
+    ASSERT_TRUE(stack.canUndo());
+    stack.undo();
+    EXPECT_EQ(doc.node(a)->transform.position, glm::dvec3(0, 0, 0));
+    doc.unsubscribe(thrower);
+    doc.unsubscribe(odd);
+}
+
 } // namespace

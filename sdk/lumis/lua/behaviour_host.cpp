@@ -67,15 +67,23 @@ struct BehaviourHost::Impl {
         : doc(document), options(std::move(host_options)), runtime(options.limits)
     {
         context.document = &doc;
+        context.node_of_running_instance = [this] {
+            const std::optional<InstanceId> running = runtime.runningInstance();
+            if (running)
+                for (const auto& [id, b] : behaviours)
+                    if (b.instance == running)
+                        return id;
+            return kNoNode;
+        };
         context.log = [this](lua_detail::BindLogLevel level, const std::string& file, int line, const std::string& text) {
             const BehaviourLogLevel l = level == lua_detail::BindLogLevel::Info      ? BehaviourLogLevel::Info
                                         : level == lua_detail::BindLogLevel::Warning ? BehaviourLogLevel::Warning
                                                                                      : BehaviourLogLevel::Error;
-            write({l, file, line, context.current_node, text, {}, frame});
+            write({l, file, line, context.runningNode(), text, {}, frame});
         };
         lua_detail::registerSceneBindings(runtime, context, types);
         runtime.setLogSink([this](const std::string& file, int line, const std::string& text) {
-            write({BehaviourLogLevel::Info, file, line, context.current_node, text, {}, frame});
+            write({BehaviourLogLevel::Info, file, line, context.runningNode(), text, {}, frame});
         });
         subscription = doc.subscribe([this](const Change& change) { changes.push_back(change); });
         doc.forEachNode([this](const Node& n) {

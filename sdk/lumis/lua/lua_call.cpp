@@ -87,8 +87,12 @@ std::uint64_t LuaCall::handle(int index, HandleType type) const
                                          ? types[static_cast<std::size_t>(type.index)]
                                          : std::string("handle");
         const int actual = index <= arguments_ ? lua_type(state_, index) : LUA_TNONE;
-        argumentError(index,
-                      expected + " expected, got " + (actual == LUA_TNONE ? "no value" : luaL_typename(state_, index)));
+        std::string got = actual == LUA_TNONE ? "no value" : luaL_typename(state_, index);
+        if (actual == LUA_TUSERDATA) // another handle type: its name, not "userdata"
+            for (std::size_t k = 0; k < types.size(); ++k)
+                if (lua_detail::handleBlock(state_, index, HandleType{static_cast<int>(k)}) != nullptr)
+                    got = "a " + types[k];
+        argumentError(index, expected + " expected, got " + got);
     }
     return *id;
 }

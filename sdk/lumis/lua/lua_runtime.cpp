@@ -260,8 +260,10 @@ CallOutcome LuaRuntime::Impl::call(InstanceId id, ScriptCallback callback, std::
             arg.value());
     }
     running_script = &owner;
+    running_instance = id;
     const int status = runMetered(1 + static_cast<int>(args.size()), 0, handler);
     running_script = nullptr;
+    running_instance.reset();
     if (status == LUA_OK && sandbox->tripped == ld::TripReason::None)
         return {CallStatus::Ran, std::nullopt};
 
@@ -418,6 +420,7 @@ const std::optional<ScriptError>& LuaRuntime::instanceError(InstanceId instance)
     return impl_->instance(instance).error;
 }
 ScriptId LuaRuntime::scriptOf(InstanceId instance) const { return impl_->instance(instance).script; }
+std::optional<InstanceId> LuaRuntime::runningInstance() const { return impl_->running_instance; }
 
 CallOutcome LuaRuntime::call(InstanceId instance, ScriptCallback callback, std::span<const ScriptValue> args)
 {

@@ -127,6 +127,10 @@ public:
     const std::optional<ScriptError>& instanceError(InstanceId instance) const;
     ScriptId scriptOf(InstanceId instance) const;
 
+    // The instance whose callback runs now (a binding asks, e.g. during the on_reload calls that
+    // reload makes itself); empty outside callbacks and at a script's top level.
+    std::optional<InstanceId> runningInstance() const;
+
     // Runs callback(self, args...) under the budget. Not re-entrant: a binding cannot call it.
     CallOutcome call(InstanceId instance, ScriptCallback callback, std::span<const ScriptValue> args = {});
     template <class... Args> CallOutcome call(InstanceId instance, std::string_view callback, Args&&... args)

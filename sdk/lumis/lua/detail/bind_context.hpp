@@ -28,7 +28,10 @@ RealMesh makeRealMesh(Mesh mesh);
 
 struct BindingContext {
     SceneDocument* document = nullptr;
-    NodeId current_node = kNoNode; // the node whose callback runs (nodes.self())
+    NodeId current_node = kNoNode; // the node whose callback the host runs
+    // The node of the instance whose callback the runtime runs on its own (on_reload); kNoNode
+    // when none.
+    std::function<NodeId()> node_of_running_instance;
 
     LightEstimate estimate;
     bool has_estimate = false; // before the first estimate, estimate.get() is an empty one
@@ -43,6 +46,13 @@ struct BindingContext {
     std::function<void(BindLogLevel level, const std::string& file, int line, const std::string& text)> log;
 
     SceneDocument& doc() const { return *document; }
+    // The node whose callback runs (nodes.self(), the log's node), or kNoNode.
+    NodeId runningNode() const
+    {
+        if (current_node != kNoNode || !node_of_running_instance)
+            return current_node;
+        return node_of_running_instance();
+    }
 };
 
 } // namespace lumis::lua_detail

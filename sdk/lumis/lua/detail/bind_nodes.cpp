@@ -267,10 +267,10 @@ std::vector<LuaFunction> nodesLibrary(BindingContext& ctx, const HandleTypes& ty
     return {
         {"self",
          [c, t](LuaCall& call) {
-        if (c->current_node == kNoNode)
-            throw Error(call.functionName() + ": no node's callback is running (at a script's top level and in on_reload "
-                                              "there is none: keep self.node = nodes.self() from on_start)");
-        call.pushHandle(t->node, c->current_node);
+        const NodeId running = c->runningNode();
+        if (running == kNoNode)
+            throw Error(call.functionName() + ": no node's callback is running (at a script's top level there is none)");
+        call.pushHandle(t->node, running);
          }},
         {"find", [c, t](LuaCall& call) { pushNodeOrNil(call, *t, c->doc().findByName(call.string(1))); }},
         {"get",

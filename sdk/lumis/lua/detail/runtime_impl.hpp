@@ -80,6 +80,7 @@ public:
     InstanceId next_instance = 1;
     ScriptLogSink log_sink;
     const LoadedScript* running_script = nullptr; // whose code runs now (print names its file)
+    std::optional<InstanceId> running_instance;   // whose callback runs now
     int prints_this_call = 0;
     bool in_call = false;
 };

@@ -3,7 +3,9 @@
 #include <lumis/core/error.hpp>
 #include <lumis/scene/document/commands.hpp>
 
+#include <exception>
 #include <filesystem>
+#include <iostream>
 
 namespace lumis {
 
@@ -118,11 +120,29 @@ void SceneDocument::deliver()
             handles.push_back(entry.first);
         for (const int handle : handles) {
             const auto it = listeners_.find(handle);
-            if (it != listeners_.end())
+            if (it == listeners_.end())
+                continue;
+            try {
                 it->second(change);
+            } catch (const std::exception& e) {
+                listenerFailed(e.what());
+            } catch (...) {
+                listenerFailed("an exception that is not a std::exception");
+            }
         }
     }
 }
+
+void SceneDocument::listenerFailed(const std::string& what)
+{
+    const std::string message = "a scene document listener failed: " + what;
+    if (listener_error_)
+        listener_error_(message);
+    else
+        std::cerr << "lumis: " << message << "\n";
+}
+
+void SceneDocument::setListenerErrorHandler(ListenerErrorHandler handler) { listener_error_ = std::move(handler); }
 
 void SceneDocument::setFile(std::string file) { file_ = std::move(file); }
 void SceneDocument::setUnknownKeys(UnknownKeys keys) { unknown_keys_ = std::move(keys); }

@@ -239,9 +239,14 @@ public:
     const UnknownKeys& unknownKeys() const { return unknown_keys_; }
 
     // ---- Listening: after each command, its changes in the order they were made.
+    // Every listener gets every change. One that throws does not stop the others, nor undo the
+    // command (it was applied, and CommandStack records it): its message goes to the listener
+    // error handler (default: a line on stderr).
     using Listener = std::function<void(const Change&)>;
     int subscribe(Listener listener); // a handle for unsubscribe
     void unsubscribe(int handle);
+    using ListenerErrorHandler = std::function<void(const std::string& message)>;
+    void setListenerErrorHandler(ListenerErrorHandler handler);
 
     // ---- Changing
     // Applies a command without recording it for undo (a script at play time). Throws
@@ -265,6 +270,7 @@ public:
 private:
     friend class DocumentEdit;
     void deliver();
+    void listenerFailed(const std::string& what);
 
     std::map<NodeId, Node> nodes_;
     std::set<NodeId> retired_; // handed out, not in the document (removed, or new): insert() may take them
@@ -279,6 +285,7 @@ private:
     bool allow_outside_ = false;
     std::map<int, Listener> listeners_;
     int next_listener_ = 1;
+    ListenerErrorHandler listener_error_;
     std::vector<Change> pending_;
 };
 
