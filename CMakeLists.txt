@@ -38,6 +38,7 @@ set(LUMIS_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 
 add_subdirectory(sdk)
 add_subdirectory(cli)
+add_subdirectory(editor)
 if(LUMIS_BUILD_TESTS OR LUMIS_BUILD_BENCHMARKS)
   add_subdirectory(tests/support)
 endif()

@@ -125,6 +125,21 @@ if(LUMIS_BUILD_SCENE)
   set_tests_properties(cli.live cli.outputs PROPERTIES LABELS gl)
 endif()
 
+# The editor's logic without a window (tests/editor/*.cpp); the GUI test under Xvfb is added by
+# tests/editor/gui/ when lumis-editor is built.
+if(TARGET lumis_editor_core)
+  file(GLOB LUMIS_EDITOR_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/editor/*.cpp)
+  if(LUMIS_EDITOR_TESTS)
+    add_executable(lumis_editor_tests ${LUMIS_EDITOR_TESTS})
+    target_link_libraries(lumis_editor_tests PRIVATE lumis_editor_core lumis_test_support GTest::gtest_main lumis_warnings)
+    target_compile_definitions(lumis_editor_tests PRIVATE LUMIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(lumis_editor_tests DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
+if(LUMIS_HAVE_EDITOR_APP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/editor/gui/CMakeLists.txt)
+  add_subdirectory(editor/gui)
+endif()
+
 # Every file the documents name exists (docs/*.md, README.md, data/README.shared.md).
 find_program(LUMIS_PYTHON3 python3)
 if(LUMIS_PYTHON3)

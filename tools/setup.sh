@@ -10,6 +10,7 @@ packages=(
   libegl-dev libgl1-mesa-dri libegl-mesa0
   libv4l-dev libopenmesh-dev
   liblua5.4-dev
+  libimgui-dev libglfw3-dev xvfb xauth xdotool # the editor (editor/) and its GUI test under Xvfb
   clang libclang-rt-14-dev # libFuzzer (-fsanitize=fuzzer) and the sanitizer runtimes for fuzz/
 )
 
