@@ -1,5 +1,6 @@
-// Hostile calibration files and camera frames (issue 11): deep nesting, overflowing sizes and
-// JPEGs that declare more than they hold get an Error, never a crash or a huge allocation.
+// Hostile calibration files and camera frames (issue 11): deep nesting, overflowing sizes, the
+// texts OpenCV's FileStorage parser hung or crashed on, and JPEGs that declare more than they hold
+// get an Error, never a crash, a hang or a huge allocation.
 #include <lumis/core/capture/dual_fisheye.hpp>
 #include <lumis/core/capture/detail/frame_decode.hpp>
 #include <lumis/core/tracking/detail/calibration_file.hpp>
@@ -32,18 +33,7 @@ std::string repeat(const std::string& s, int n)
     return out;
 }
 
-TEST(HostileCalibration, NestingIsMeasuredWithoutRecursion)
-{
-    EXPECT_EQ(lumis::markupNestingDepth("%YAML:1.0\nimage_width: 640\ncamera_matrix: !!opencv-matrix\n"
-                                        "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 2. ]\n"),
-              3);
-    EXPECT_EQ(lumis::markupNestingDepth("{\"a\": {\"b\": [1, 2, \"[{\"]}}"), 4); // the root line counts one
-    EXPECT_EQ(lumis::markupNestingDepth("<?xml version=\"1.0\"?>\n<opencv_storage><K><data>1</data></K><e/></opencv_storage>"), 3);
-    EXPECT_EQ(lumis::markupNestingDepth("a:\n  - - - x # [[[[\n"), 5);
-    EXPECT_EQ(lumis::markupNestingDepth(repeat("[", 1000000)), 1000001);
-}
-
-TEST(HostileCalibration, DeeplyNestedFilesAreRefusedBeforeOpenCvParsesThem)
+TEST(HostileCalibration, DeeplyNestedFilesAreRefusedWithoutRecursion)
 {
     lumis::test::TempDir dir;
     std::string block;
@@ -87,14 +77,14 @@ TEST(HostileCalibration, RowsTimesColsDoesNotOverflow)
 }
 
 // Found by fuzzing (fuzz/regressions/intrinsics, dual_fisheye): OpenCV threw cv::Exception or
-// std::length_error past the loader, crashed on a NUL byte, or allocated rows × cols before
-// reading 'data'.
+// std::length_error past the loader, crashed on a NUL byte or a broken XML prolog, never returned
+// on some YAML, or allocated rows × cols before reading 'data'. lumis' own parser reads them now.
 TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
 {
     lumis::test::TempDir dir;
     const std::string sequence = writeFile(dir, "seq.yml", "%YAML:1.0\n- 1\n");
     const std::string seq_error = errorOf([&] { lumis::readCameraIntrinsics(sequence); });
-    EXPECT_TRUE(contains(seq_error, "seq.yml")) << seq_error;
+    EXPECT_TRUE(contains(seq_error, "seq.yml': line 2: the top level is a sequence, not a map of keys")) << seq_error;
     const std::string lens_sequence = writeFile(dir, "lens.yml", "%YAML:1.0\n- radius: 300\n");
     const std::string lens_error = errorOf([&] { lumis::readDualFisheyeCalibration(lens_sequence); });
     EXPECT_TRUE(contains(lens_error, "lens.yml")) << lens_error;
@@ -102,8 +92,14 @@ TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
     constexpr char kNulXml[] = "<?xml version=\0\0\"1.0\"?>\n<opencv_storage>\n";
     const std::string nul = writeFile(dir, "nul.xml", std::string(kNulXml, sizeof kNulXml - 1));
     const std::string nul_error = errorOf([&] { lumis::readCameraIntrinsics(nul); });
-    EXPECT_TRUE(contains(nul_error, "NUL byte at offset 14")) << nul_error;
+    EXPECT_TRUE(contains(nul_error, "nul.xml': line 1: a NUL byte at offset 14")) << nul_error;
     EXPECT_TRUE(contains(errorOf([&] { lumis::readDualFisheyeCalibration(nul); }), "NUL byte"));
+
+    // OpenCV's XML parser crashed on this prolog (SEGV, minimised from a fuzz find).
+    const std::string prolog = writeFile(dir, "prolog.xml", "<?xml veron=\rd1.0\"?c>");
+    const std::string prolog_error = errorOf([&] { lumis::readDualFisheyeCalibration(prolog); });
+    EXPECT_TRUE(contains(prolog_error, "prolog.xml': line 1: the prolog attribute 'veron' is not read")) << prolog_error;
+    EXPECT_TRUE(contains(prolog_error, "(not a readable XML calibration file)")) << prolog_error;
 
     // OpenCV's YAML parser never returned on this 177-byte file (minimised): one document only.
     const std::string hang = writeFile(dir, "hang.yml", "%YAML:1.0\n---%:1\n--,-\nr");
@@ -113,7 +109,7 @@ TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
     const std::string second = writeFile(dir, "two.yml", "%YAML:1.0\n---\nimage_width: 640\n---\nimage_width: 1\n");
     EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(second); }), "line 4: a second YAML document"));
     const std::string directive = writeFile(dir, "dir.yml", "image_width: 640\n%YAML:1.0\n");
-    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(directive); }), "line 2: a '%' directive"));
+    EXPECT_TRUE(contains(errorOf([&] { lumis::readCameraIntrinsics(directive); }), "line 2: a '%' directive after"));
 
     // Nor on this one (331 bytes found by fuzzing, minimised): a line that dedents to a column no
     // open block has. Dedents that land on an open level, and sequences at their key's column, read.
@@ -137,7 +133,7 @@ TEST(HostileCalibration, FilesOfTheWrongShapeAreErrorsNamingTheFile)
                                                         "camera_matrix: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n"
                                                         "   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n");
     const std::string huge_error = errorOf([&] { lumis::readCameraIntrinsics(huge); });
-    EXPECT_TRUE(contains(huge_error, "declares 65536x65536 but holds 9 numbers")) << huge_error;
+    EXPECT_TRUE(contains(huge_error, "huge.yml: line 4: 'camera_matrix' declares 65536x65536 but holds 9 numbers")) << huge_error;
 }
 
 lumis::Frame mjpegFrame(const std::string& bytes, int width, int height)

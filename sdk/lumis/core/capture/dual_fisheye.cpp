@@ -1,6 +1,7 @@
 #include <lumis/core/capture/dual_fisheye.hpp>
 
 #include <lumis/core/error.hpp>
+#include <lumis/core/io/detail/calibration_node.hpp>
 #include <lumis/core/tracking/detail/calibration_file.hpp>
 #include <lumis/core/sphere/equirect.hpp>
 
@@ -86,18 +87,21 @@ double lensWeight(const LensProjector& lens, const FisheyePoint& p, double band,
 
 // --- calibration files ---------------------------------------------------------------------
 
-double readNumber(const cv::FileNode& parent, const std::string& key, const std::string& name,
+// "line N: " for a message about `node`.
+std::string lineOf(const CalibrationNode& node) { return "line " + std::to_string(node.line()) + ": "; }
+
+double readNumber(const CalibrationNode& parent, const std::string& key, const std::string& name,
                   const std::string& path)
 {
-    const cv::FileNode node = parent[key];
+    const CalibrationNode& node = parent[key];
     if (node.isNone())
-        throw Error(path + ": missing key '" + name + "'");
-    if (!node.isInt() && !node.isReal())
-        throw Error(path + ": key '" + name + "' must be a number");
+        throw Error(path + ": " + lineOf(parent) + "missing key '" + name + "'");
+    if (!node.isNumber())
+        throw Error(path + ": " + lineOf(node) + "key '" + name + "' must be a number");
     return node.real();
 }
 
-int readInteger(const cv::FileNode& parent, const std::string& key, const std::string& path)
+int readInteger(const CalibrationNode& parent, const std::string& key, const std::string& path)
 {
     const double v = readNumber(parent, key, key, path);
     if (!(std::abs(v) < 1e9) || v != std::floor(v))
@@ -105,10 +109,10 @@ int readInteger(const cv::FileNode& parent, const std::string& key, const std::s
     return static_cast<int>(v);
 }
 
-FisheyeLens readLens(const cv::FileNode& node, int k, const std::string& path)
+FisheyeLens readLens(const CalibrationNode& node, int k, const std::string& path)
 {
     if (!node.isMap())
-        throw Error(path + ": 'lenses[" + std::to_string(k) + "]' must be a map of lens parameters");
+        throw Error(path + ": " + lineOf(node) + "'lenses[" + std::to_string(k) + "]' must be a map of lens parameters");
     const auto get = [&](const char* field) { return readNumber(node, field, lensKey(k, field), path); };
     FisheyeLens lens;
     lens.centre_x = get("centre_x");
@@ -222,10 +226,9 @@ void validate(const DualFisheyeCalibration& c, const std::string& source)
     }
 }
 
-static DualFisheyeCalibration parseDualFisheyeCalibration(const cv::FileStorage& fs, const std::string& path)
+static DualFisheyeCalibration parseDualFisheyeCalibration(const CalibrationNode& root, const std::string& path)
 {
-    const cv::FileNode root = fs.root();
-    const cv::FileNode projection = root["projection"];
+    const CalibrationNode& projection = root["projection"];
     if (!projection.isNone() && (!projection.isString() || projection.string() != "equidistant"))
         throw Error(path + ": key 'projection' must be 'equidistant', the only lens model supported");
 
@@ -233,22 +236,21 @@ static DualFisheyeCalibration parseDualFisheyeCalibration(const cv::FileStorage&
     c.width = readInteger(root, "width", path);
     c.height = readInteger(root, "height", path);
     c.blend_band_deg = readNumber(root, "blend_band_deg", "blend_band_deg", path);
-    const cv::FileNode lenses = root["lenses"];
+    const CalibrationNode& lenses = root["lenses"];
     if (lenses.isNone())
         throw Error(path + ": missing key 'lenses'");
     if (!lenses.isSeq() || lenses.size() != 2)
         throw Error(path + ": key 'lenses' must be a sequence of exactly two lenses (front, back)");
-    for (int k = 0; k < 2; ++k)
-        c.lens[static_cast<std::size_t>(k)] = readLens(lenses[k], k, path);
+    for (std::size_t k = 0; k < 2; ++k)
+        c.lens[k] = readLens(lenses[k], static_cast<int>(k), path);
     validate(c, path);
     return c;
 }
 
 DualFisheyeCalibration readDualFisheyeCalibration(const std::string& path)
 {
-    // Bounded size and nesting; OpenCV's exceptions on a file of the wrong shape name the file.
-    return readCalibrationFile(path, "dual-fisheye calibration file",
-                               [&](const cv::FileStorage& fs) { return parseDualFisheyeCalibration(fs, path); });
+    // Size, NUL bytes, syntax and nesting are checked by lumis' own parser; the root is a map.
+    return parseDualFisheyeCalibration(readCalibrationTree(path, "dual-fisheye calibration file"), path);
 }
 
 void writeDualFisheyeCalibration(const std::string& path, const DualFisheyeCalibration& c)

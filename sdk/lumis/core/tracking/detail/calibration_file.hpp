@@ -1,13 +1,10 @@
 #pragma once
-// Opening a calibration file (camera intrinsics, dual-fisheye) for OpenCV's FileStorage safely:
-// its parsers recurse once per nesting level and crash on deep nesting, so the size and the
-// nesting depth are bounded before OpenCV sees a byte (docs/reliability.md).
-#include <lumis/core/error.hpp>
-
-#include <opencv2/core.hpp> // cv::Exception
-#include <opencv2/core/persistence.hpp>
-
-#include <exception>
+// Reading a calibration file (camera intrinsics, dual-fisheye lenses) safely. lumis parses the
+// YAML, XML or JSON itself, strictly and without recursion (lumis/core/io/detail/calibration_text.hpp):
+// OpenCV's FileStorage parsers hung, crashed or overflowed their stack on hostile text, so they
+// never see a calibration file (docs/reliability.md). Writing still uses cv::FileStorage, and what
+// it writes reads back.
+#include <lumis/core/io/detail/calibration_node.hpp>
 
 #include <cstdint>
 #include <string>
@@ -20,37 +17,10 @@ inline constexpr std::uintmax_t kMaxCalibrationFileBytes = std::uintmax_t{1} << 
 // Deepest nesting accepted: 64 levels of maps/sequences (real files use 3).
 inline constexpr int kMaxCalibrationNesting = 64;
 
-// The nesting depth of YAML, JSON or XML text, counted without recursion: flow brackets ({ [),
-// block indentation levels and "- " entries for YAML, elements for XML. Quoted strings and
-// comments are skipped.
-int markupNestingDepth(std::string_view text);
-
-// Reads `path` (a regular file of at most kMaxCalibrationFileBytes, nesting at most
-// kMaxCalibrationNesting) and opens it from memory into `fs` (an out parameter: a copied
-// FileStorage shares its parser state). Throws lumis::Error naming `what` and the path.
-void openCalibrationFile(const std::string& path, std::string_view what, cv::FileStorage& fs);
-
-// Opens `path` as openCalibrationFile does and returns `read(fs)`. What OpenCV's FileNode
-// accessors throw on a file of the wrong shape (a root that is a sequence, a value of the wrong
-// type: cv::Exception, std::length_error…) becomes a lumis::Error naming `what` and the path.
-template <typename Read>
-auto readCalibrationFile(const std::string& path, std::string_view what, Read&& read)
-{
-    cv::FileStorage fs;
-    openCalibrationFile(path, what, fs);
-    const auto fail = [&](const char* reason) {
-        return Error("cannot read the " + std::string(what) + " '" + path + "': not a calibration file OpenCV can walk (" +
-                     reason + ")");
-    };
-    try {
-        return read(fs);
-    } catch (const Error&) {
-        throw;
-    } catch (const cv::Exception& e) {
-        throw fail(e.err.c_str());
-    } catch (const std::exception& e) {
-        throw fail(e.what());
-    }
-}
+// Reads `path` (a regular file of at most kMaxCalibrationFileBytes, no NUL byte, nesting at most
+// kMaxCalibrationNesting) and returns its top-level map. Anything else — a syntax error, a root
+// that is not a map, an empty file — throws lumis::Error "cannot read the <what> '<path>': …",
+// with the line for an error in the text.
+CalibrationNode readCalibrationTree(const std::string& path, std::string_view what);
 
 } // namespace lumis

@@ -1,0 +1,1 @@
+<?xml veron=d1.0"?c>
