@@ -55,14 +55,18 @@ public:
 
     // ---- Files. Each throws lumis::Error naming the file and what was wrong; on any failure the
     // session keeps the document it had, unchanged, with its modified marker.
+    // An empty scene, never saved; its assets may be anywhere (it has no folder yet). Saved into
+    // a folder, paths that climb out of it are written with "..", and opening that file needs
+    // options().load.allow_assets_outside_scene_folder (this session's save as allows it).
     void newScene();
     void open(const std::string& path);
     // Saves to path() atomically (saveSceneDocument: the old file stays whole on failure) and
     // marks the document clean; removes the side file. Throws when path() is empty (save as).
     void save();
-    // Saves to `path` and binds the session to it. Into the scene's own folder the undo history
-    // stays; into another folder the asset paths are rebased and the scene is reopened from the
-    // written file (the history starts anew there).
+    // Saves to `path` and binds the session to it. Into the scene's own folder (or for a scene
+    // without relative asset paths) the undo history stays; into another folder the relative
+    // asset paths are rebased and the scene is reopened from the written file (generation()
+    // changes, and the history starts anew there).
     void saveAs(const std::string& path);
     const std::string& path() const { return path_; } // empty for a scene never saved
     bool modified() const;

@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-namespace lumis::editor::test {
+namespace lumis::test {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(LUMIS_SOURCE_DIR) + "/" + relative; }
 inline std::string materialsFolder() { return sourcePath("materials"); }
@@ -63,4 +63,4 @@ private:
     std::filesystem::path path_;
 };
 
-} // namespace lumis::editor::test
+} // namespace lumis::test

@@ -4,7 +4,7 @@
 
 using namespace lumis;
 using namespace lumis::editor;
-using lumis::editor::test::addNode;
+using lumis::test::addNode;
 
 TEST(Selection, SingleAndCtrlMultiSelect)
 {
