@@ -1,0 +1,155 @@
+// The material editor: the widgets of editor/core's material panel model (built from the
+// material's schema) drawn as sliders with the schema's range and label, sRGB colour pickers
+// that edit the document's linear values, variant switches and choices; a drag is one undo
+// step (MaterialEdit begins on activation and ends on release). Presets and copy / paste.
+#include "panels.hpp"
+
+#include <lumis/core/error.hpp>
+
+#include <imgui.h>
+
+#include <filesystem>
+
+namespace lumis::editor {
+namespace {
+
+// Begin / end the edit around a widget that was just drawn; `apply` runs when it changed.
+template <class Apply>
+void edited(MaterialEdit& edit, bool changed, Apply apply)
+{
+    if (ImGui::IsItemActivated() && !edit.editing())
+        edit.beginEdit();
+    if (changed)
+        apply();
+    if (ImGui::IsItemDeactivated() && edit.editing())
+        edit.endEdit();
+}
+
+void drawWidget(EditorState& state, NodeId node, const MaterialWidget& widget)
+{
+    MaterialEdit& edit = *state.material_edit;
+    ImGui::PushID(widget.key.c_str());
+    const char* label = widget.label.c_str();
+    switch (widget.kind) {
+    case WidgetKind::SliderFloat: {
+        float v = static_cast<float>(widget.value.at(0));
+        const bool changed = ImGui::SliderFloat(label, &v, static_cast<float>(widget.minimum),
+                                                static_cast<float>(widget.maximum), "%.3f");
+        edited(edit, changed, [&] { edit.setParameter(node, widget.key, {static_cast<double>(v)}); });
+        break;
+    }
+    case WidgetKind::SliderInt: {
+        int v = static_cast<int>(widget.value.at(0));
+        const bool changed = ImGui::SliderInt(label, &v, static_cast<int>(widget.minimum), static_cast<int>(widget.maximum));
+        edited(edit, changed, [&] { edit.setParameter(node, widget.key, {static_cast<double>(v)}); });
+        break;
+    }
+    case WidgetKind::Checkbox: {
+        bool v = widget.value.at(0) != 0.0;
+        if (ImGui::Checkbox(label, &v))
+            edit.setParameter(node, widget.key, {v ? 1.0 : 0.0});
+        break;
+    }
+    case WidgetKind::Colour: {
+        // The picker shows and edits sRGB; the document keeps linear values (material_panel.hpp).
+        float srgb[3] = {static_cast<float>(widget.srgb.x), static_cast<float>(widget.srgb.y),
+                         static_cast<float>(widget.srgb.z)};
+        const bool changed = ImGui::ColorEdit3(label, srgb, ImGuiColorEditFlags_Float);
+        edited(edit, changed, [&] { edit.setColourSrgb(node, widget.key, glm::dvec3(srgb[0], srgb[1], srgb[2])); });
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("linear %.3f %.3f %.3f", widget.value.at(0), widget.value.at(1), widget.value.at(2));
+        break;
+    }
+    case WidgetKind::Vec3: {
+        float v[3] = {static_cast<float>(widget.value.at(0)), static_cast<float>(widget.value.at(1)),
+                      static_cast<float>(widget.value.at(2))};
+        const bool changed = ImGui::SliderFloat3(label, v, static_cast<float>(widget.minimum), static_cast<float>(widget.maximum));
+        edited(edit, changed, [&] { edit.setParameter(node, widget.key, {v[0], v[1], v[2]}); });
+        break;
+    }
+    case WidgetKind::VariantSwitch: {
+        bool on = widget.value.at(0) != 0.0;
+        if (ImGui::Checkbox(label, &on))
+            edit.setVariantSwitch(node, widget.key, on);
+        break;
+    }
+    case WidgetKind::VariantChoice: {
+        int selected = widget.selected;
+        std::vector<const char*> names;
+        for (const std::string& option : widget.options)
+            names.push_back(option.c_str());
+        if (ImGui::Combo(label, &selected, names.data(), static_cast<int>(names.size())))
+            edit.chooseVariant(node, widget, selected);
+        break;
+    }
+    }
+    if (widget.kind != WidgetKind::VariantSwitch && widget.kind != WidgetKind::VariantChoice &&
+        ImGui::BeginPopupContextItem("reset")) {
+        if (ImGui::MenuItem("Reset to default", nullptr, false, !widget.is_default))
+            edit.resetParameter(node, widget.key);
+        ImGui::EndPopup();
+    }
+    ImGui::PopID();
+}
+
+std::string presetFolder(const EditorState& state)
+{
+    const std::string& path = state.session.path();
+    return path.empty() ? std::string(".") : std::filesystem::path(path).parent_path().string();
+}
+
+} // namespace
+
+void drawMaterialEditor(EditorState& state, NodeId node)
+{
+    SceneDocument& document = state.session.document();
+    CommandStack& commands = state.session.commands();
+    try {
+        const std::optional<MaterialPanel> panel = buildMaterialPanel(document, node);
+        if (!panel) {
+            if (ImGui::Button("Add material"))
+                applyMaterial(commands, node, MaterialComponent{});
+            ImGui::SameLine();
+            if (ImGui::Button("Paste material") && state.clipboard.hasMaterial())
+                state.clipboard.paste(commands, {node});
+            return;
+        }
+        // The material itself.
+        if (ImGui::BeginCombo("material", panel->material.c_str())) {
+            for (const auto& [name, definition] : document.materials()) {
+                if (name == "shadow_catcher")
+                    continue; // the floor's, not an object's
+                if (ImGui::Selectable(name.c_str(), name == panel->material))
+                    state.material_edit->setMaterialName(node, name);
+            }
+            ImGui::EndCombo();
+        }
+        if (ImGui::Button("Copy"))
+            state.clipboard.copy(document, node);
+        ImGui::SameLine();
+        if (ImGui::Button("Paste") && state.clipboard.hasMaterial()) {
+            const std::vector<NodeId> targets = state.selection->nodes();
+            state.clipboard.paste(commands, targets);
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Save preset..."))
+            state.file_dialog.open(FilePurpose::SavePreset, "Save material preset", {".json"}, presetFolder(state),
+                                   panel->material + ".preset.json");
+        ImGui::SameLine();
+        if (ImGui::Button("Load preset..."))
+            state.file_dialog.open(FilePurpose::LoadPreset, "Load material preset", {".json"}, presetFolder(state));
+
+        std::string group;
+        for (const MaterialWidget& widget : panel->widgets) {
+            if (widget.group != group) {
+                group = widget.group;
+                ImGui::TextDisabled("%s", group.c_str());
+            }
+            drawWidget(state, node, widget);
+        }
+    } catch (const Error& e) {
+        state.error(e.what());
+    }
+}
+
+} // namespace lumis::editor

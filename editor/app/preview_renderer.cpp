@@ -1,0 +1,110 @@
+#include "preview_renderer.hpp"
+
+#include "offscreen_scope.hpp"
+
+#include <lumis/core/error.hpp>
+#include <lumis/scene/document/commands.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+
+#ifndef LUMIS_EDITOR_DATA_DIR
+#error "LUMIS_EDITOR_DATA_DIR must name the data folder (editor/app/CMakeLists.txt)"
+#endif
+
+namespace lumis::editor {
+namespace {
+
+// The ball: data/models/sphere.glb, radius 0.15 m standing on its origin (samples/ar_room).
+constexpr double kBallRadius = 0.15;
+
+PinholeCamera previewCamera(int size)
+{
+    // Looking at the ball's centre from the front (−Y), a little above, as the room's camera.
+    const glm::dvec3 centre(0.0, 0.0, kBallRadius);
+    const glm::dvec3 eye = centre + glm::dvec3(0.0, -0.62, 0.22);
+    const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0.0, 0.0, 1.0));
+    PinholeCamera camera;
+    camera.width = camera.height = size;
+    camera.fx = camera.fy = size * 1.55;
+    camera.cx = camera.cy = (size - 1) / 2.0;
+    const double flip[3] = {1.0, -1.0, -1.0};
+    for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col)
+            camera.rotation[col][row] = flip[row] * view[col][row];
+        camera.translation[row] = flip[row] * view[3][row];
+    }
+    return camera;
+}
+
+} // namespace
+
+PreviewRenderer::PreviewRenderer(const SceneDocument& source, GLFWwindow* window, int size)
+    : document_(source.materials(), source.materialsFolder()), window_(window)
+{
+    document_.setAssetsOutsideFolderAllowed(true); // the ball lives in the data folder
+    SceneSettings settings;
+    settings.camera = previewCamera(size);
+    settings.catcher_z = 0.0; // the ball stands on a floor that takes its shadow
+    settings.catcher_size = 3.0;
+    settings.materials = source.materialsFolder();
+    SetSettings set_settings(settings);
+    document_.apply(set_settings);
+    Node ball;
+    ball.name = "shader ball";
+    ball.model = ModelComponent{std::string(LUMIS_EDITOR_DATA_DIR) + "/models/sphere.glb"};
+    ball.material = MaterialComponent{};
+    AddNode add(ball);
+    document_.apply(add);
+    ball_ = add.id();
+    {
+        OffscreenScope scope(window_);
+        scene_ = std::make_unique<LiveArScene>(document_);
+    }
+    // A checker behind the ball shows transparency and reflections against something.
+    background_ = cv::Mat(size, size, CV_32FC3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float v = ((x / 16 + y / 16) % 2 == 0) ? 0.20f : 0.12f;
+            background_.at<cv::Vec3f>(y, x) = cv::Vec3f(v, v, v);
+        }
+}
+
+PreviewRenderer::~PreviewRenderer()
+{
+    OffscreenScope scope(window_);
+    scene_.reset();
+}
+
+bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, const StillEstimate& estimate)
+{
+    const MaterialComponent wanted = material.value_or(MaterialComponent{});
+    const bool material_changed = !shown_ || *shown_ != wanted;
+    const bool estimate_changed = estimate.version() != estimate_version_;
+    if (drawn_ && !material_changed && !estimate_changed)
+        return false;
+    if (material_changed) {
+        try {
+            SetMaterial set(ball_, wanted);
+            document_.apply(set);
+            error_.clear();
+        } catch (const Error& e) {
+            error_ = e.what();
+        }
+        shown_ = wanted;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    {
+        OffscreenScope scope(window_);
+        if (estimate_changed && estimate.outputs() != nullptr)
+            scene_->apply(*estimate.outputs());
+        estimate_version_ = estimate.version();
+        image_ = linearToSrgb8(scene_->render(background_).composite);
+    }
+    last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    drawn_ = true;
+    return true;
+}
+
+} // namespace lumis::editor

@@ -1,0 +1,50 @@
+#pragma once
+// The material preview: a shader ball (data/models/sphere.glb) in the selected node's material,
+// lit by the same still estimate as the viewport (lights, ambient SH, the environment cube when
+// the material reads it), drawn by a LiveArScene of its own over a one-node document. The
+// material is copied into that document when it changes, so a slider drag redraws the ball.
+#include "still_estimate.hpp"
+
+#include <lumis/scene/document/scene_document.hpp>
+#include <lumis/scene/live/live_ar_scene.hpp>
+
+#include <opencv2/core/mat.hpp>
+
+#include <memory>
+#include <optional>
+
+struct GLFWwindow;
+
+namespace lumis::editor {
+
+class PreviewRenderer {
+public:
+    // Uses the material library of `source`. Throws lumis::Error when the ball's model or the
+    // offscreen context cannot be made.
+    PreviewRenderer(const SceneDocument& source, GLFWwindow* window, int size = 256);
+    ~PreviewRenderer();
+    PreviewRenderer(const PreviewRenderer&) = delete;
+    PreviewRenderer& operator=(const PreviewRenderer&) = delete;
+
+    // Draws `material` (nullopt: the default lambert) when it or the estimate changed since the
+    // last picture. Returns true when image() is new. A material the library refuses leaves the
+    // last picture and sets error().
+    bool update(const std::optional<MaterialComponent>& material, const StillEstimate& estimate);
+    const cv::Mat& image() const { return image_; } // CV_8UC3 sRGB RGB
+    double lastRenderMs() const { return last_render_ms_; }
+    const std::string& error() const { return error_; }
+
+private:
+    SceneDocument document_;
+    GLFWwindow* window_;
+    NodeId ball_ = kNoNode;
+    std::unique_ptr<LiveArScene> scene_;
+    std::optional<MaterialComponent> shown_;
+    unsigned estimate_version_ = ~0u;
+    cv::Mat background_, image_;
+    double last_render_ms_ = 0;
+    std::string error_;
+    bool drawn_ = false;
+};
+
+} // namespace lumis::editor
