@@ -41,7 +41,9 @@ struct GizmoOptions {
 };
 
 // Where the gizmo is: the node's world origin, its axes (world: the identity; local: the node's
-// world rotation, unit columns) and the world length of one axis (size_px at its depth).
+// world rotation, unit columns) and the world length of one axis (size_px at its depth). Scale
+// acts on the node's own axes (a world-axis scale of a turned node would shear it): draw the
+// scale gizmo with GizmoSpace::Local.
 struct GizmoFrame {
     glm::dvec3 origin{0.0};
     glm::dmat3 axes{1.0};
@@ -106,7 +108,6 @@ public:
 
 private:
     GizmoDrag() = default;
-    Transform fromWorld(const glm::dmat4& world) const;
 
     GizmoMode mode_ = GizmoMode::Translate;
     GizmoHandle handle_;
@@ -116,8 +117,11 @@ private:
     Transform start_;
     glm::dmat4 start_world_{1.0}, parent_world_{1.0};
     glm::dvec2 start_pixel_{0.0};
-    glm::dvec3 start_point_{0.0}; // where the grab ray met the axis / plane / ring's plane
+    glm::dvec3 start_point_{0.0}; // where the grab ray met the plane / the ring's plane
     double start_t_ = 0.0;        // along the axis
+    double last_angle_ = 0.0;     // rotate: the angle so far, unwrapped past ±180°
+    bool screen_rotation_ = false; // rotate with the ring edge-on: the drag along the ring's screen tangent
+    glm::dvec2 screen_tangent_{0.0}; // unit, pixels
     glm::dvec3 amount_{0.0};
 };
 
