@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -156,6 +157,41 @@ TEST(CalibrationRoundTrip, EverySavedFuzzFindIsAQuickErrorNamingTheFileAndLine)
         }
     }
     EXPECT_GE(inputs, 18); // 14 before this parser, plus the XML crash and YAML hang, in both folders
+}
+
+// Near the size limit, every shape of file parses in linear time (a flow list of 3·10^5 items on
+// one line, 10^5 keys, nested elements repeated): well under a second each.
+TEST(CalibrationRoundTrip, FilesNearTheSizeLimitParseQuickly)
+{
+    std::string one_line = "data: [ 1";
+    while (one_line.size() < 1000000)
+        one_line += ", 1";
+    one_line += " ]\n";
+    std::string keys, maps, xml_list = "<opencv_storage><data>", xml_elements = "<opencv_storage>", json = "{ \"d\": [ 1";
+    for (int i = 0; keys.size() < 1000000; ++i)
+        keys += "key_" + std::to_string(i) + ": " + std::to_string(i) + ".5\n";
+    maps = "list:\n";
+    for (int i = 0; maps.size() < 1000000; ++i)
+        maps += "   -\n      a: " + std::to_string(i) + "\n      b: 'x'\n";
+    while (xml_list.size() < 1000000)
+        xml_list += " 1.5";
+    xml_list += "</data></opencv_storage>";
+    const std::string nest = std::string("<a>") + "<b>\n<c>1 2</c>\n</b></a>\n";
+    for (int i = 0; xml_elements.size() < 1000000; ++i)
+        xml_elements += "<e" + std::to_string(i) + ">" + nest + "</e" + std::to_string(i) + ">\n";
+    xml_elements += "</opencv_storage>";
+    while (json.size() < 1000000)
+        json += ", 1";
+    json += " ] }";
+    for (const std::string* text : {&one_line, &keys, &maps, &xml_list, &xml_elements, &json}) {
+        const auto start = std::chrono::steady_clock::now();
+        const CalibrationNode root = lumis::parseCalibrationText(*text, lumis::kMaxCalibrationNesting);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        EXPECT_TRUE(root.isMap());
+        EXPECT_GT(root.size() + root[std::size_t{0}].size(), 1000u) << text->substr(0, 40);
+        EXPECT_LT(seconds, 3.0) << text->substr(0, 40); // 0.07–0.5 s measured; quadratic would take minutes
+        std::printf("[ parse ] %zu bytes starting %s: %.0f ms\n", text->size(), text->substr(0, text->find_first_of("\n:")).c_str(), seconds * 1e3);
+    }
 }
 
 } // namespace

@@ -67,6 +67,10 @@ const CalibrationNode& CalibrationNode::operator[](std::string_view key) const
 {
     if (kind_ != Kind::Map)
         return none();
+    if (!index_.empty()) {
+        const auto indexed = index_.find(std::string(key));
+        return indexed == index_.end() ? none() : children_[indexed->second];
+    }
     const auto found = std::find(keys_.begin(), keys_.end(), key);
     return found == keys_.end() ? none() : children_[static_cast<std::size_t>(found - keys_.begin())];
 }
@@ -116,7 +120,11 @@ CalibrationNode& CalibrationNode::append(CalibrationNode item)
 
 CalibrationNode* CalibrationNode::insert(std::string key, CalibrationNode value)
 {
-    if (std::find(keys_.begin(), keys_.end(), key) != keys_.end())
+    if (index_.empty() && keys_.size() >= kIndexedFrom)
+        for (std::size_t i = 0; i < keys_.size(); ++i)
+            index_.emplace(keys_[i], i);
+    if (!index_.empty() ? !index_.emplace(key, keys_.size()).second
+                        : std::find(keys_.begin(), keys_.end(), key) != keys_.end())
         return nullptr;
     keys_.push_back(std::move(key));
     children_.push_back(std::move(value));

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -75,6 +76,9 @@ private:
     std::string text_; // a string's value
     std::string tag_;
     std::vector<std::string> keys_; // a map's keys, parallel to children_
+    // Key → entry, once a map has more than kIndexedFrom keys (so 10^5 keys stay linear to read).
+    std::unordered_map<std::string, std::size_t> index_;
+    static constexpr std::size_t kIndexedFrom = 16;
     std::vector<CalibrationNode> children_;
 };
 

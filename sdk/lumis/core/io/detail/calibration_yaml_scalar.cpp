@@ -7,11 +7,14 @@ namespace lumis::calibration_yaml {
 
 using calibration_scan::quote;
 
-std::size_t YamlText::lineEnd(std::size_t offset) const
+std::size_t YamlText::lineEnd(std::size_t offset)
 {
-    std::size_t end = text.find('\n', offset);
-    if (end == std::string_view::npos)
-        end = text.size();
+    if (offset < line_from || offset > line_newline) {
+        const std::size_t newline = text.find('\n', offset);
+        line_newline = newline == std::string_view::npos ? text.size() : newline;
+        line_from = offset;
+    }
+    std::size_t end = line_newline;
     if (end > offset && text[end - 1] == '\r')
         --end;
     return end;

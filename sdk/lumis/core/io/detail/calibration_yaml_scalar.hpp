@@ -15,6 +15,7 @@ struct YamlText {
     std::string_view text;
     calibration_scan::LineCounter lines;
     int max_depth;
+    std::size_t line_from = 1, line_newline = 0; // the remembered line: [line_from, line_newline]
 
     YamlText(std::string_view t, int depth) : text(t), lines(t), max_depth(depth) {}
     int lineAt(std::size_t offset) { return lines.lineAt(offset); }
@@ -22,7 +23,8 @@ struct YamlText {
     char at(std::size_t offset) const { return offset < text.size() ? text[offset] : '\0'; }
     bool blankAt(std::size_t offset) const { return at(offset) == ' ' || at(offset) == '\t'; }
     // The end of the line holding `offset` (its '\n', or the text's end), without a '\r' before it.
-    std::size_t lineEnd(std::size_t offset) const;
+    // Remembered per line: a flow collection asks once per item, and one line may hold 10^5 items.
+    std::size_t lineEnd(std::size_t offset);
     // Skips spaces and tabs from `offset` up to `end`.
     std::size_t skipBlanks(std::size_t offset, std::size_t end) const;
     // Whether only blanks and a comment follow `offset` before `end`.
