@@ -61,7 +61,13 @@ void drawMainMenu(EditorState& state)
         ImGui::EndMenu();
     }
     ImGui::Separator();
-    ImGui::TextUnformatted(state.session.title().c_str());
+    // The default font has no "•": the modified marker shows as "*".
+    std::string title = state.session.title();
+    if (const std::size_t dot = title.find("\u2022"); dot != std::string::npos) {
+        title.resize(dot); // the marker ends the title
+        title.push_back('*');
+    }
+    ImGui::TextUnformatted(title.c_str());
     if (!state.status.empty()) {
         ImGui::Separator();
         ImGui::TextUnformatted(state.status.c_str());

@@ -27,7 +27,7 @@ PinholeCamera previewCamera(int size)
     const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0.0, 0.0, 1.0));
     PinholeCamera camera;
     camera.width = camera.height = size;
-    camera.fx = camera.fy = size * 1.55;
+    camera.fx = camera.fy = size * 1.25;
     camera.cx = camera.cy = (size - 1) / 2.0;
     const double flip[3] = {1.0, -1.0, -1.0};
     for (int row = 0; row < 3; ++row) {
@@ -46,8 +46,10 @@ PreviewRenderer::PreviewRenderer(const SceneDocument& source, GLFWwindow* window
     document_.setAssetsOutsideFolderAllowed(true); // the ball lives in the data folder
     SceneSettings settings;
     settings.camera = previewCamera(size);
-    settings.catcher_z = 0.0; // the ball stands on a floor that takes its shadow
-    settings.catcher_size = 3.0;
+    // The floor far below, out of view: the ball alone over the checker (a floor taking its
+    // shadow would darken the checker by the room's light colour, which reads as a tint).
+    settings.catcher_z = -100.0;
+    settings.catcher_size = 1.0;
     settings.materials = source.materialsFolder();
     SetSettings set_settings(settings);
     document_.apply(set_settings);

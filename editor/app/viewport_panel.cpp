@@ -7,7 +7,12 @@
 #include <lumis/core/error.hpp>
 #include <lumis/scene/document/commands.hpp>
 
+#include <glm/gtc/constants.hpp>
+#include <glm/trigonometric.hpp>
 #include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace lumis::editor {
 namespace {
@@ -37,6 +42,40 @@ ViewCamera currentViewCamera(const EditorState& state)
     const double w = viewport.width(), h = viewport.height();
     return viewport.freeCamera() ? state.orbit.viewCamera(w, h)
                                  : arViewCamera(state.session.document().settings().camera, w, h);
+}
+
+// The free camera starts where the AR camera is, looking at the point of the floor it looks at
+// (or 2 m ahead when it looks above the horizon).
+void orbitFromArCamera(EditorState& state)
+{
+    const SceneSettings& settings = state.session.document().settings();
+    const PinholeCamera& ar = settings.camera;
+    if (ar.width <= 0 || ar.fy <= 0)
+        return;
+    const glm::dmat3 to_world = glm::transpose(ar.rotation);
+    const glm::dvec3 eye = -to_world * ar.translation;
+    const glm::dvec3 forward = glm::normalize(to_world * glm::dvec3(0.0, 0.0, 1.0));
+    double along = 2.0;
+    if (forward.z < -1e-3) {
+        const double t = (settings.catcher_z - eye.z) / forward.z;
+        if (t > 0.05 && t < 50.0)
+            along = t;
+    }
+    OrbitCamera& orbit = state.orbit;
+    orbit.target = eye + along * forward;
+    orbit.distance = std::clamp(along, OrbitCamera::kMinDistance, OrbitCamera::kMaxDistance);
+    const glm::dvec3 back = -forward;
+    orbit.yaw_deg = glm::degrees(std::atan2(back.y, back.x));
+    orbit.pitch_deg = std::clamp(glm::degrees(std::asin(std::clamp(back.z, -1.0, 1.0))), -OrbitCamera::kMaxPitch,
+                                 OrbitCamera::kMaxPitch);
+    orbit.fov_y_deg = glm::degrees(2.0 * std::atan(ar.height / (2.0 * ar.fy)));
+}
+
+void switchToFree(EditorState& state)
+{
+    if (!state.free_camera)
+        orbitFromArCamera(state);
+    state.free_camera = true;
 }
 
 void dropOnPlane(EditorState& state)
@@ -72,7 +111,7 @@ void drawToolbar(EditorState& state)
         state.free_camera = false;
     ImGui::SameLine();
     if (ImGui::RadioButton("Free", free))
-        state.free_camera = true;
+        switchToFree(state);
     ImGui::SameLine();
     ImGui::TextDisabled("|");
     ImGui::SameLine();
@@ -227,10 +266,10 @@ void drawViewport(EditorState& state, const Layout& layout)
         state.session.commands().endGesture();
         state.drag.reset();
     }
-    // The free camera: right drag orbits, middle drag pans, the wheel zooms (any drag in the AR
-    // view switches to the free camera, starting where the AR camera is is not attempted).
+    // The free camera: right drag orbits, middle drag pans, the wheel zooms (a drag in the AR
+    // view switches to the free camera, starting from the AR camera's pose).
     if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f))) {
-        state.free_camera = true;
+        switchToFree(state);
         if (ImGui::IsMouseDown(ImGuiMouseButton_Right))
             state.orbit.orbit(io.MouseDelta.x, io.MouseDelta.y);
         else
