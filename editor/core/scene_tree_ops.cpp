@@ -1,5 +1,6 @@
 #include <editor/core/scene_tree_ops.hpp>
 
+#include <editor/core/detail/one_step.hpp>
 #include <editor/core/transform_math.hpp>
 
 #include <lumis/core/error.hpp>
@@ -15,6 +16,7 @@
 namespace lumis::editor {
 
 namespace fs = std::filesystem;
+using detail::asOneStep;
 
 namespace {
 
@@ -58,25 +60,6 @@ std::vector<NodeId> topLevel(const SceneDocument& doc, const std::vector<NodeId>
             out.push_back(id);
     }
     return out;
-}
-
-// One undo step for what runs inside; on a refusal the part already done is undone (it then
-// stays on the redo list until the next edit).
-template <typename F>
-void asOneStep(CommandStack& stack, F&& body)
-{
-    const std::size_t before = stack.size();
-    const bool could_redo = stack.canRedo();
-    stack.beginGesture();
-    try {
-        body();
-    } catch (...) {
-        stack.endGesture();
-        if (stack.size() != before || (could_redo && !stack.canRedo()))
-            stack.undo();
-        throw;
-    }
-    stack.endGesture();
 }
 
 // A copy of a node for AddNode: a fresh id (AddNode keeps a non-zero id, for its redo).
