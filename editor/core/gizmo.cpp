@@ -1,5 +1,6 @@
 #include <editor/core/gizmo.hpp>
 
+#include <editor/core/detail/convex_polygon.hpp>
 #include <editor/core/transform_math.hpp>
 
 #include <lumis/core/error.hpp>
@@ -46,24 +47,6 @@ glm::dmat3 orthonormal(const glm::dmat3& m)
 glm::dvec3 anyPerpendicular(const glm::dvec3& axis)
 {
     return glm::normalize(glm::cross(axis, std::abs(axis.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0)));
-}
-
-bool pointInConvex(const glm::dvec2& p, const std::vector<glm::dvec2>& poly)
-{
-    if (poly.size() < 3)
-        return false;
-    double sign = 0.0;
-    for (std::size_t i = 0; i < poly.size(); ++i) {
-        const glm::dvec2 a = poly[i], b = poly[(i + 1) % poly.size()];
-        const double cross = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-        if (cross == 0.0)
-            continue;
-        if (sign == 0.0)
-            sign = cross;
-        else if ((cross > 0.0) != (sign > 0.0))
-            return false;
-    }
-    return true;
 }
 
 double unwrap(double angle) // into (−π, π]
@@ -200,7 +183,7 @@ GizmoHandle hitTest(GizmoMode mode, const GizmoFrame& frame, const ViewCamera& c
                 d = std::numeric_limits<double>::infinity();
             break;
         case HandleKind::Plane:
-            if (pointInConvex(pixel, s.points))
+            if (detail::insideConvex(pixel, s.points))
                 d = 0.5; // inside a square wins over an axis passing near it
             break;
         case HandleKind::Ring:

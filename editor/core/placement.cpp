@@ -1,5 +1,6 @@
 #include <editor/core/placement.hpp>
 
+#include <editor/core/detail/convex_polygon.hpp>
 #include <editor/core/transform_math.hpp>
 
 #include <glm/geometric.hpp>
@@ -16,20 +17,8 @@ namespace {
 bool holds(const Plane& plane, const glm::dvec3& point)
 {
     const glm::dvec3 local = glm::transpose(plane.orientation) * (point - plane.centre);
-    if (plane.polygon.size() >= 3) {
-        double sign = 0.0;
-        for (std::size_t i = 0; i < plane.polygon.size(); ++i) {
-            const glm::dvec2 a = plane.polygon[i], b = plane.polygon[(i + 1) % plane.polygon.size()];
-            const double cross = (b.x - a.x) * (local.y - a.y) - (b.y - a.y) * (local.x - a.x);
-            if (cross == 0.0)
-                continue;
-            if (sign == 0.0)
-                sign = cross;
-            else if ((cross > 0.0) != (sign > 0.0))
-                return false;
-        }
-        return true;
-    }
+    if (plane.polygon.size() >= 3)
+        return detail::insideConvex({local.x, local.y}, plane.polygon);
     return std::abs(local.x) <= 0.5 * plane.extent.x && std::abs(local.y) <= 0.5 * plane.extent.y;
 }
 

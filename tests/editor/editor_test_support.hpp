@@ -6,6 +6,7 @@
 #include <lumis/scene/document/scene_document.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 
+#include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -26,6 +27,13 @@ inline const MaterialLibrary& materialLibrary()
 }
 
 inline SceneDocument emptyDocument() { return SceneDocument(materialLibrary(), materialsFolder()); }
+
+inline void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
+{
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
 
 // Adds a node (unrecorded) and returns its id.
 inline NodeId addNode(SceneDocument& doc, const std::string& name, NodeId parent = kNoNode, Transform transform = {})

@@ -1,3 +1,5 @@
+#include "editor_test_support.hpp"
+
 #include <editor/core/orbit_camera.hpp>
 #include <editor/core/view_camera.hpp>
 
@@ -10,15 +12,9 @@
 
 using namespace lumis;
 using namespace lumis::editor;
+using lumis::test::expectNear;
 
 namespace {
-
-void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
-{
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 // A camera 2 m in front of the origin looking along +Y (world), OpenCV axes: x right, y down.
 PinholeCamera frontCamera()

@@ -8,15 +8,9 @@
 
 using namespace lumis;
 using namespace lumis::editor;
+using lumis::test::expectNear;
 
 namespace {
-
-void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
-{
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 bool finite(const Transform& t)
 {

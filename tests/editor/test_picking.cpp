@@ -9,15 +9,9 @@
 
 using namespace lumis;
 using namespace lumis::editor;
+using lumis::test::expectNear;
 
 namespace {
-
-void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
-{
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 // A closed box of half-size h about the origin, 12 triangles, as a .glb.
 void writeBox(const std::string& path, double h)

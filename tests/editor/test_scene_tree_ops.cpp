@@ -10,6 +10,7 @@
 
 using namespace lumis;
 using namespace lumis::editor;
+using lumis::test::expectNear;
 using test::addNode;
 using test::errorOf;
 namespace fs = std::filesystem;
@@ -29,13 +30,6 @@ Transform at(double x, double y, double z)
     Transform t;
     t.position = {x, y, z};
     return t;
-}
-
-void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
-{
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
 }
 
 } // namespace

@@ -9,15 +9,9 @@
 
 using namespace lumis;
 using namespace lumis::editor;
+using lumis::test::expectNear;
 
 namespace {
-
-void expectNear(const glm::dvec3& a, const glm::dvec3& b, double tolerance = 1e-9)
-{
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 glm::dvec3 apply(const glm::dmat4& m, const glm::dvec3& p) { return glm::dvec3(m * glm::dvec4(p, 1.0)); }
 
