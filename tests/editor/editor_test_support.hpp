@@ -2,10 +2,12 @@
 // Shared by the editor's unit tests: a document over the repository's material library, nodes
 // added through commands, a scratch folder per test.
 #include <lumis/core/error.hpp>
+#include <lumis/core/spatial/pinhole_camera.hpp>
 #include <lumis/scene/document/commands.hpp>
 #include <lumis/scene/document/scene_document.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
@@ -33,6 +35,21 @@ inline void expectNear(const glm::dvec3& a, const glm::dvec3& b, double toleranc
     EXPECT_NEAR(a.x, b.x, tolerance);
     EXPECT_NEAR(a.y, b.y, tolerance);
     EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+// A 640 × 480 camera (f = 500 px, principal point at the centre) 2 m in front of the origin,
+// looking along world +Y: camera x = world x, camera y (down) = world −z, eye at (0, −2, 0).
+inline PinholeCamera frontCamera()
+{
+    PinholeCamera c;
+    c.width = 640;
+    c.height = 480;
+    c.fx = c.fy = 500;
+    c.cx = 319.5;
+    c.cy = 239.5;
+    c.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0)); // columns
+    c.translation = glm::dvec3(0, 0, 2);
+    return c;
 }
 
 // Adds a node (unrecorded) and returns its id.

@@ -13,23 +13,9 @@
 using namespace lumis;
 using namespace lumis::editor;
 using lumis::test::expectNear;
+using lumis::test::frontCamera;
 
 namespace {
-
-// A camera 2 m in front of the origin looking along +Y (world), OpenCV axes: x right, y down.
-PinholeCamera frontCamera()
-{
-    PinholeCamera c;
-    c.width = 640;
-    c.height = 480;
-    c.fx = c.fy = 500;
-    c.cx = 319.5;
-    c.cy = 239.5;
-    // camera x = world x, camera y = −world z (down), camera z = world y (forward)
-    c.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0)); // columns
-    c.translation = glm::dvec3(0, 0, 2); // camera at world y = −2
-    return c;
-}
 
 glm::dvec2 pinholePixel(const PinholeCamera& c, const glm::dvec3& world)
 {

@@ -23,18 +23,7 @@ bool finite(const Transform& t)
 // Eye at (0, −2, 0) looking along +Y, 640 × 480, f = 500 px: at the origin 1 px is 4 mm, so the
 // 100 px gizmo is 0.4 m long; world +X is screen right, +Z screen up, +Y points into the screen.
 // Pixel (320, 240) is the origin; world (x, 0, z) is at (320 + 250 x, 240 − 250 z).
-ViewCamera frontView()
-{
-    PinholeCamera c;
-    c.width = 640;
-    c.height = 480;
-    c.fx = c.fy = 500;
-    c.cx = 319.5;
-    c.cy = 239.5;
-    c.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0));
-    c.translation = glm::dvec3(0, 0, 2);
-    return arViewCamera(c, 640, 480);
-}
+ViewCamera frontView() { return arViewCamera(test::frontCamera(), 640, 480); }
 
 glm::dvec2 px(double x, double z) { return {320.0 + 250.0 * x, 240.0 - 250.0 * z}; }
 
