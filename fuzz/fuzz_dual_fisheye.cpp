@@ -1,4 +1,4 @@
-// Fuzzes lumis::readDualFisheyeCalibration (YAML/JSON/XML through OpenCV's FileStorage).
+// Fuzzes lumis::readDualFisheyeCalibration (YAML/JSON/XML through lumis' own calibration parsers).
 #include <lumis/core/capture/dual_fisheye.hpp>
 #include "opencv_storage_extension.hpp"
 

@@ -1,4 +1,4 @@
-// Fuzzes lumis::readCameraIntrinsics (OpenCV calibration YAML/JSON/XML, ROS camera_info).
+// Fuzzes lumis::readCameraIntrinsics (OpenCV calibration YAML/JSON/XML, ROS camera_info, through lumis' own parsers).
 #include <lumis/core/tracking/camera_intrinsics.hpp>
 #include "opencv_storage_extension.hpp"
 

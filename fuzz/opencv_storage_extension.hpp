@@ -1,5 +1,6 @@
 #pragma once
-// The extension OpenCV's FileStorage expects for a file's content: YAML, JSON or XML.
+// A file extension matching the content (YAML, JSON or XML), as OpenCV's FileStorage wanted one;
+// the readers now choose the format from the content, so this only keeps the names honest.
 #include "fuzz_input.hpp"
 
 namespace lumis::fuzz {
