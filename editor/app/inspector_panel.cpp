@@ -130,12 +130,13 @@ void drawInspector(EditorState& state, const Layout& layout)
         node = state.session.document().node(id);
         if (node && node->light && ImGui::CollapsingHeader("Virtual light", ImGuiTreeNodeFlags_DefaultOpen))
             drawLight(state, *node);
-        node = state.session.document().node(id);
-        if (node && (node->model || node->material) && ImGui::CollapsingHeader("Material", ImGuiTreeNodeFlags_DefaultOpen))
-            drawMaterialEditor(state, id);
+        // The script before the material: it is short, the material's sliders run long.
         node = state.session.document().node(id);
         if (node && ImGui::CollapsingHeader("Script", ImGuiTreeNodeFlags_DefaultOpen))
             drawScriptSection(state, id);
+        node = state.session.document().node(id);
+        if (node && (node->model || node->material) && ImGui::CollapsingHeader("Material", ImGuiTreeNodeFlags_DefaultOpen))
+            drawMaterialEditor(state, id);
     } catch (const Error& e) {
         state.error(e.what());
     }

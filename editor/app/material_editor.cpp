@@ -8,6 +8,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace lumis::editor {
@@ -139,13 +140,16 @@ void drawMaterialEditor(EditorState& state, NodeId node)
         if (ImGui::Button("Load preset..."))
             state.file_dialog.open(FilePurpose::LoadPreset, "Load material preset", {".json"}, presetFolder(state));
 
-        std::string group;
-        for (const MaterialWidget& widget : panel->widgets) {
-            if (widget.group != group) {
-                group = widget.group;
-                ImGui::TextDisabled("%s", group.c_str());
-            }
-            drawWidget(state, node, widget);
+        // By group, the groups in the order the schema first names them.
+        std::vector<std::string> groups;
+        for (const MaterialWidget& widget : panel->widgets)
+            if (std::find(groups.begin(), groups.end(), widget.group) == groups.end())
+                groups.push_back(widget.group);
+        for (const std::string& group : groups) {
+            ImGui::TextDisabled("%s", group.c_str());
+            for (const MaterialWidget& widget : panel->widgets)
+                if (widget.group == group)
+                    drawWidget(state, node, widget);
         }
     } catch (const Error& e) {
         state.error(e.what());

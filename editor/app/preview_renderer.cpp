@@ -83,13 +83,32 @@ bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, c
 {
     const MaterialComponent wanted = material.value_or(MaterialComponent{});
     const bool material_changed = !shown_ || *shown_ != wanted;
+    // Another material or variant may read more of the estimate (the prefiltered environment
+    // is handed over only to a scene whose materials read it): apply it again then.
+    const bool reads_changed = !shown_ || shown_->name != wanted.name || shown_->variant != wanted.variant;
     const bool estimate_changed = estimate.version() != estimate_version_;
     if (drawn_ && !material_changed && !estimate_changed)
         return false;
     if (material_changed) {
         try {
-            SetMaterial set(ball_, wanted);
-            document_.apply(set);
+            if (reads_changed) {
+                SetMaterial set(ball_, wanted);
+                document_.apply(set);
+            } else {
+                // Only values: one parameter command each, as a slider's edit reaches the viewport.
+                for (const MaterialParameter& parameter : document_.materials().at(wanted.name).parameters) {
+                    const auto now = wanted.parameters.find(parameter.name);
+                    const auto was = shown_->parameters.find(parameter.name);
+                    const bool same = (now == wanted.parameters.end()) == (was == shown_->parameters.end()) &&
+                                      (now == wanted.parameters.end() || now->second == was->second);
+                    if (same)
+                        continue;
+                    SetParameter set(ball_, parameter.name,
+                                     now == wanted.parameters.end() ? std::nullopt
+                                                                    : std::optional<std::vector<double>>(now->second));
+                    document_.apply(set);
+                }
+            }
             error_.clear();
         } catch (const Error& e) {
             error_ = e.what();
@@ -99,7 +118,7 @@ bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, c
     const auto start = std::chrono::steady_clock::now();
     {
         OffscreenScope scope(window_);
-        if (estimate_changed && estimate.outputs() != nullptr)
+        if ((estimate_changed || reads_changed) && estimate.outputs() != nullptr)
             scene_->apply(*estimate.outputs());
         estimate_version_ = estimate.version();
         image_ = linearToSrgb8(scene_->render(background_).composite);

@@ -2,6 +2,7 @@
 # room plays edit_room.input, then this checks what it saved and its screenshots.
 # -DEDITOR, -DIMAGE_DIFF, -DSOURCE_DIR, -DWORK_DIR. Set -DUPDATE_REFERENCES=ON to copy the new
 # screenshots over the references (then look at them before committing).
+cmake_minimum_required(VERSION 3.20) # string(JSON), and if() without variable re-expansion
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
   message("editor.gui SKIPPED: xvfb-run is not installed (Debian: apt-get install xvfb xauth; tools/setup.sh installs them)")
@@ -58,7 +59,8 @@ expect_between("${sphere}" "transform;position;0" 0.40 2.0)
 expect_between("${sphere}" "transform;position;1" 0.499999 0.500001)
 expect_between("${sphere}" "transform;position;2" -0.000001 0.000001)
 # The roughness drag was undone: the value is the file's again.
-expect_between("${sphere}" "material;parameters;roughness" 0.299999 0.300001)
+expect_between("${sphere}" "material;parameters;roughness;0" 0.299999 0.300001)
+expect_between("${sphere}" "material;parameters;ior;0" 1.499999 1.500001)
 # The script is attached, as a file of the scene's own folder (copied from the library).
 string(JSON script_path GET "${sphere}" script path)
 if(NOT script_path STREQUAL "scripts/spin.lua")
@@ -74,13 +76,15 @@ endif()
 expect_between("${copy}" "transform;position;1" 0.56 2.0)
 
 # ---- The screenshots
-foreach(shot viewport preview preview_rough)
+foreach(shot viewport preview preview_ior)
   if(NOT EXISTS ${WORK_DIR}/shots/${shot}.png)
     message(FATAL_ERROR "the input script wrote no ${shot}.png")
   endif()
 endforeach()
-# The preview follows the slider: the dragged roughness looks different from the restored one.
-execute_process(COMMAND ${IMAGE_DIFF} ${WORK_DIR}/shots/preview_rough.png ${WORK_DIR}/shots/preview.png 1.0
+# The preview follows the slider: the dragged index of refraction looks different from the
+# restored one (0.6 of 255 over the whole picture, the ball a third of it; a redraw of the same
+# material gives 0.000). Not the roughness: renderArScene draws fresnel at roughness 0 and 1 alike.
+execute_process(COMMAND ${IMAGE_DIFF} ${WORK_DIR}/shots/preview_ior.png ${WORK_DIR}/shots/preview.png 0.2
                 RESULT_VARIABLE same OUTPUT_VARIABLE diff_text)
 message("${diff_text}")
 if(same EQUAL 0)
