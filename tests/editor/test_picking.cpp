@@ -3,6 +3,7 @@
 #include <editor/core/picking.hpp>
 
 #include <lumis/core/geometry/mesh.hpp>
+#include <lumis/scene/document/document_file.hpp>
 #include <lumis/scene/gltf/gltf_mesh_writer.hpp>
 
 #include <glm/geometric.hpp>
@@ -187,4 +188,27 @@ TEST(Picking, AChildIsPickedAsItselfAndMovesWithItsParent)
     const auto moved = pick(view, w.doc, ray({10, 0, 5}, {0, 0, -1}));
     ASSERT_TRUE(moved);
     EXPECT_EQ(moved->node, parent);
+}
+
+TEST(Picking, TheSampleRoomsSphereUnderItsPixelInTheArCamera)
+{
+    // What a click in the AR view does: the sample's camera, its sphere's centre projected into
+    // a 1280 × 720 viewport, the ray back through that pixel.
+    SceneDocument doc = loadSceneDocument(test::sourcePath("samples/ar_room/scene.json"), test::materialsFolder());
+    SceneView view(doc);
+    const Node* sphere = doc.findByName("sphere");
+    ASSERT_NE(sphere, nullptr);
+    const auto bounds = modelWorldBounds(view, sphere->id);
+    ASSERT_TRUE(bounds);
+    const ViewCamera camera = arViewCamera(doc.settings().camera, 1280, 720);
+    const auto pixel = camera.project(0.5 * (bounds->min + bounds->max));
+    ASSERT_TRUE(pixel);
+    const auto hit = pick(view, doc, camera.ray(*pixel));
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->node, sphere->id);
+    // 40 px to the side of the sphere's outline there is only the floor (not a document node).
+    const auto edge = camera.project(glm::dvec3(bounds->max.x, 0.5 * (bounds->min.y + bounds->max.y), bounds->max.z));
+    ASSERT_TRUE(edge);
+    const double radius_px = glm::length(*edge - *pixel);
+    EXPECT_FALSE(pick(view, doc, camera.ray(*pixel + glm::dvec2(radius_px + 40.0, 0.0))));
 }
