@@ -131,12 +131,16 @@ private:
     std::string new_, old_;
 };
 
-// A new node with its components (its id, children and parent fields are ignored) under
+// A new node with its components (its id, children and parent fields are ignored: a copy of
+// an existing node gets an id of its own) under
 // `parent` (kNoNode: a root) at `index` among its children (default: last).
 class AddNode final : public Command {
 public:
     AddNode(Node node, NodeId parent = kNoNode, std::size_t index = static_cast<std::size_t>(-1))
-        : node_(std::move(node)), parent_(parent), index_(index) {}
+        : node_(std::move(node)), parent_(parent), index_(index)
+    {
+        node_.id = kNoNode; // a copy of an existing node gets an id of its own on the first apply
+    }
     void apply(DocumentEdit& edit) override;
     void undo(DocumentEdit& edit) override;
     std::string label() const override;
