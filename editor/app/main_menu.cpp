@@ -79,7 +79,7 @@ void drawHelpWindow(EditorState& state)
 {
     if (!state.show_help)
         return;
-    ImGui::SetNextWindowSize(ImVec2(520, 420), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(660, 400), ImGuiCond_FirstUseEver);
     if (ImGui::Begin("Shortcuts", &state.show_help)) {
         if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
             for (const Shortcut& shortcut : shortcuts()) {

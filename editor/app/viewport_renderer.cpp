@@ -114,7 +114,9 @@ bool ViewportRenderer::renderIfNeeded(bool force)
         OffscreenScope scope(window_);
         frame = scene_->render(free_ ? grey_frame_ : estimate_.cameraFrame());
     }
-    image_ = linearToSrgb8(frame.composite);
+    // The free camera has no camera frame to composite over: it shows the modelled real scene
+    // (the catcher floor lit by the estimate) with the virtual objects, as rendered.
+    image_ = linearToSrgb8(free_ ? frame.with_virtual : frame.composite);
     last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ++renders_;
     dirty_ = false;
