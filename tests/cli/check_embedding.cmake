@@ -50,7 +50,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${OUT}/outside --target reach_d
 if(rc EQUAL 0)
   message(FATAL_ERROR "an outside project compiled <lumis/core/lights/detail/detectors.hpp>: internal headers are reachable")
 endif()
-if(NOT "${out}${err}" MATCHES "lumis/core/lights/detail/detectors.hpp: No such file")
+# GCC: "…detectors.hpp: No such file or directory"; clang: "'…detectors.hpp' file not found".
+if(NOT "${out}${err}" MATCHES "lumis/core/lights/detail/detectors.hpp'?:? (No such file|file not found)")
   message(FATAL_ERROR "reach_detail failed, but not because the detail header is missing:\n${out}\n${err}")
 endif()
 message(STATUS "outside project: the umbrellas compile, a detail header is unreachable")

@@ -262,6 +262,21 @@ void* operator new(std::size_t size)
 #endif
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Every other unaligned form too, so nothing this binary frees with free() was allocated by
+// another operator new (std::stable_sort's nothrow buffer was: AddressSanitizer's
+// alloc-dealloc-mismatch).
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept
+{
+    if (allocations::counting)
+        ++allocations::count;
+    return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return ::operator new(size, tag); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
