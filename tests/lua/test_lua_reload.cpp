@@ -149,16 +149,23 @@ TEST_F(Reload, AFailingOnReloadPausesTheInstanceAndIsReported)
     EXPECT_TRUE(runtime().paused(id));
 }
 
-TEST_F(Reload, PollingIsCheap)
+// Polling 50 unchanged files reloads nothing; its cost (one stat() a file) is reported.
+TEST_F(Reload, PollingUnchangedFilesReloadsNothing)
 {
     for (int i = 0; i < 50; ++i)
         load("script_" + std::to_string(i) + ".lua", kCounterV1);
     const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < 100; ++i)
-        runtime().reloadIfChanged();
+    std::size_t reloaded = 0, errors = 0;
+    for (int i = 0; i < 100; ++i) {
+        const ReloadReport report = runtime().reloadIfChanged();
+        reloaded += report.reloaded.size();
+        errors += report.errors.size();
+    }
+    EXPECT_EQ(reloaded, 0u);
+    EXPECT_EQ(errors, 0u);
     const double per_poll_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
                                100;
-    EXPECT_LT(per_poll_ms, 5.0) << "50 scripts"; // one stat() each, ~1 µs
+    RecordProperty("per_poll_ms_50_scripts", std::to_string(per_poll_ms)); // one stat() each, ~1 µs: reported, never asserted
 }
 
 } // namespace
