@@ -7,6 +7,8 @@
 #include <lumis/scene/materials/shader_interface.hpp>
 
 #include <gtest/gtest.h>
+#include <osg/StateSet>
+#include <osg/Uniform>
 
 #include <cctype>
 #include <cstddef>
@@ -411,11 +413,28 @@ TEST(ShaderInterface, SdkSourcesNameShaderInputsThroughTheHeader)
     EXPECT_EQ(spelling, not_yet_moved);
 }
 
-// A parameter whose uniform the SDK also sets is overridden where both reach a shader: the glTF
-// loader sets u_roughness on each model's own state, below the material's, so fresnel's
-// "roughness" never reaches glTF models (the fresnel golden shows the model's 0.9, not the
-// default 0.1). Known; renaming the parameter moves the golden's pixels. A new collision fails
-// here, and so does fixing this one (then empty the list).
+// A parameter whose uniform the SDK also sets: the glTF loader sets u_roughness on each model's
+// own state, below the material's. applyParameter sets parameters with OVERRIDE, so fresnel's
+// "roughness" wins over the model's (the fresnel golden shows the material's 0.1, not the
+// model's 0.9). A new collision fails here: decide which value should win, then list it.
+TEST(ShaderInterface, AParameterOverridesTheModelsUniformOfTheSameName)
+{
+    const auto library = lumis::loadMaterialLibrary(kMaterials);
+    const lumis::MaterialDefinition& fresnel = library.at("fresnel");
+    osg::ref_ptr<osg::StateSet> material = new osg::StateSet;
+    lumis::applyParameters(*material, fresnel, {});
+    const osg::StateSet::RefUniformPair* roughness = material->getUniformPair(lumis::kRoughnessUniform);
+    ASSERT_NE(roughness, nullptr);
+    EXPECT_NE(roughness->second & osg::StateAttribute::OVERRIDE, 0u);
+    float value = -1.0f;
+    roughness->first->get(value);
+    EXPECT_FLOAT_EQ(value, 0.1f); // the schema's default
+    // Setting it again keeps the one uniform and its mode.
+    const osg::Uniform* first = roughness->first.get();
+    lumis::applyParameters(*material, fresnel, {});
+    EXPECT_EQ(material->getUniformPair(lumis::kRoughnessUniform)->first.get(), first);
+}
+
 TEST(ShaderInterface, ParametersCollideWithNoSdkUniformButTheKnownOne)
 {
     const auto library = lumis::loadMaterialLibrary(kMaterials);

@@ -275,17 +275,30 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
         throw Error("material '" + material.name + "' (" + material.file + "): program does not link:\n" + log);
 }
 
+namespace {
+// A parameter's uniform overrides one of the same name lower in the graph: the material's value
+// is the document's choice and wins over a model's own (the glTF loader sets u_roughness on each
+// model, which fresnel's "roughness" must beat).
+osg::Uniform* parameterUniform(osg::StateSet& state, const std::string& name, osg::Uniform::Type type)
+{
+    osg::Uniform* uniform = state.getOrCreateUniform(name, type);
+    if ((state.getUniformPair(name)->second & osg::StateAttribute::OVERRIDE) == 0)
+        state.addUniform(uniform, osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
+    return uniform;
+}
+} // namespace
+
 void applyParameter(osg::StateSet& state, const MaterialParameter& p, const ParameterValue& value)
 {
     const glm::dvec4& v = value.value;
     const std::string uniform = kParameterUniformPrefix + p.name;
     switch (p.type) {
-    case ParameterType::Float: state.getOrCreateUniform(uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
-    case ParameterType::Int: state.getOrCreateUniform(uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
-    case ParameterType::Bool: state.getOrCreateUniform(uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
+    case ParameterType::Float: parameterUniform(state, uniform, osg::Uniform::FLOAT)->set(static_cast<float>(v.x)); break;
+    case ParameterType::Int: parameterUniform(state, uniform, osg::Uniform::INT)->set(static_cast<int>(v.x)); break;
+    case ParameterType::Bool: parameterUniform(state, uniform, osg::Uniform::BOOL)->set(v.x != 0.0); break;
     case ParameterType::Color:
     case ParameterType::Vec3:
-        state.getOrCreateUniform(uniform, osg::Uniform::FLOAT_VEC3)
+        parameterUniform(state, uniform, osg::Uniform::FLOAT_VEC3)
             ->set(osg::Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
         break;
     }
