@@ -425,7 +425,8 @@ TEST(ShaderInterface, AParameterOverridesTheModelsUniformOfTheSameName)
     lumis::applyParameters(*material, fresnel, {});
     const osg::StateSet::RefUniformPair* roughness = material->getUniformPair(lumis::kRoughnessUniform);
     ASSERT_NE(roughness, nullptr);
-    EXPECT_NE(roughness->second & osg::StateAttribute::OVERRIDE, 0u);
+    EXPECT_NE(roughness->second & osg::StateAttribute::OVERRIDE, 0u);  // over the model's
+    EXPECT_NE(roughness->second & osg::StateAttribute::PROTECTED, 0u); // and a parent material's over it
     float value = -1.0f;
     roughness->first->get(value);
     EXPECT_FLOAT_EQ(value, 0.1f); // the schema's default

@@ -278,12 +278,15 @@ void checkProgramCompiles(const MaterialDefinition& material, const std::set<std
 namespace {
 // A parameter's uniform overrides one of the same name lower in the graph: the material's value
 // is the document's choice and wins over a model's own (the glTF loader sets u_roughness on each
-// model, which fresnel's "roughness" must beat).
+// model, which fresnel's "roughness" must beat). PROTECTED keeps materials nested as before: a
+// node's own material still wins over its parent's (and the root's default one).
+constexpr unsigned kParameterMode = osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE | osg::StateAttribute::PROTECTED;
+
 osg::Uniform* parameterUniform(osg::StateSet& state, const std::string& name, osg::Uniform::Type type)
 {
     osg::Uniform* uniform = state.getOrCreateUniform(name, type);
-    if ((state.getUniformPair(name)->second & osg::StateAttribute::OVERRIDE) == 0)
-        state.addUniform(uniform, osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
+    if (state.getUniformPair(name)->second != kParameterMode)
+        state.addUniform(uniform, kParameterMode);
     return uniform;
 }
 } // namespace
