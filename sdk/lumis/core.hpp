@@ -45,6 +45,7 @@
 #include <lumis/core/polarization/stokes.hpp>
 #include <lumis/core/spatial/aabb.hpp>
 #include <lumis/core/spatial/pinhole_camera.hpp>
+#include <lumis/core/spatial/ray_intersection.hpp>
 #include <lumis/core/sphere/equirect.hpp>
 #include <lumis/core/tracking/camera_intrinsics.hpp>
 #include <lumis/core/tracking/marker_tracker.hpp>

@@ -1,4 +1,5 @@
 #include <lumis/lua/detail/bind_raycast.hpp>
+#include <lumis/core/spatial/ray_intersection.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -120,49 +121,22 @@ std::optional<RayHit> raycastMesh(const glm::dvec3& origin, const glm::dvec3& di
     if (real.empty() || !(length > 0.0))
         return std::nullopt;
     const glm::dvec3 d = direction / length;
-    // Slab test against the bounds first: most rays of a small scene miss it.
-    double t_near = 0.0, t_far = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < kParallel) {
-            if (origin[a] < real.lower[a] || origin[a] > real.upper[a])
-                return std::nullopt;
-            continue;
-        }
-        double t0 = (real.lower[a] - origin[a]) / d[a], t1 = (real.upper[a] - origin[a]) / d[a];
-        if (t0 > t1)
-            std::swap(t0, t1);
-        t_near = std::max(t_near, t0);
-        t_far = std::min(t_far, t1);
-        if (t_near > t_far)
-            return std::nullopt;
-    }
+    // The bounds first: most rays of a small scene miss it.
+    if (!rayAabbDistance(origin, d, Aabb{real.lower, real.upper}))
+        return std::nullopt;
     std::optional<RayHit> best;
     const auto& v = real.mesh.vertices;
     for (const auto& tri : real.mesh.triangles) {
-        // Möller–Trumbore, both faces.
         const glm::dvec3 a = v[static_cast<std::size_t>(tri[0])];
-        const glm::dvec3 e1 = v[static_cast<std::size_t>(tri[1])] - a;
-        const glm::dvec3 e2 = v[static_cast<std::size_t>(tri[2])] - a;
-        const glm::dvec3 p = glm::cross(d, e2);
-        const double det = glm::dot(e1, p);
-        if (std::abs(det) < kParallel)
+        const glm::dvec3 b = v[static_cast<std::size_t>(tri[1])];
+        const glm::dvec3 c = v[static_cast<std::size_t>(tri[2])];
+        const std::optional<double> t = rayTriangleDistance(origin, d, a, b, c);
+        if (!t || (best && *t >= best->distance))
             continue;
-        const double inv = 1.0 / det;
-        const glm::dvec3 s = origin - a;
-        const double u = glm::dot(s, p) * inv;
-        if (u < 0.0 || u > 1.0)
-            continue;
-        const glm::dvec3 q = glm::cross(s, e1);
-        const double w = glm::dot(d, q) * inv;
-        if (w < 0.0 || u + w > 1.0)
-            continue;
-        const double t = glm::dot(e2, q) * inv;
-        if (t < 0.0 || (best && t >= best->distance))
-            continue;
-        glm::dvec3 n = glm::normalize(glm::cross(e1, e2));
+        glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
         if (glm::dot(n, d) > 0.0)
             n = -n;
-        best = RayHit{origin + t * d, n, t, 0};
+        best = RayHit{origin + *t * d, n, *t, 0};
     }
     return best;
 }
