@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <system_error>
 
 namespace lumis::editor {
@@ -83,8 +84,12 @@ void EditorSession::replace(SceneDocument document, std::string path, bool modif
         const auto stamp = std::chrono::duration_cast<std::chrono::milliseconds>(
                                std::chrono::system_clock::now().time_since_epoch())
                                .count();
-        untitled_side_ = (fs::path(recoveryFolder()) / (std::string(kUntitledPrefix) + std::to_string(::getpid()) +
-                                                        "-" + std::to_string(stamp) + kSideSuffix))
+        // pid, time and a count: two sessions of one process started in the same millisecond
+        // (a test, or a second window) must not share a side file.
+        static std::atomic<unsigned> sessions{0};
+        untitled_side_ = (fs::path(recoveryFolder()) /
+                          (std::string(kUntitledPrefix) + std::to_string(::getpid()) + "-" + std::to_string(stamp) + "-" +
+                           std::to_string(sessions++) + kSideSuffix))
                              .string();
     } else {
         untitled_side_.clear();
