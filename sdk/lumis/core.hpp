@@ -33,6 +33,7 @@
 #include <lumis/core/io/file_io.hpp>
 #include <lumis/core/lights/detect_incident_lights.hpp>
 #include <lumis/core/lights/light_estimate.hpp>
+#include <lumis/core/lights/light_pins.hpp>
 #include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/core/pipeline/frame_change.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>

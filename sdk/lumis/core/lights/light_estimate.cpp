@@ -10,6 +10,7 @@ const char* toString(RejectionReason reason)
     case RejectionReason::Uncertain: return "uncertain";
     case RejectionReason::Weak: return "weak";
     case RejectionReason::TooMany: return "too_many";
+    case RejectionReason::Suppressed: return "suppressed";
     }
     return "?";
 }

@@ -51,6 +51,7 @@ enum class RejectionReason {
     Uncertain,  // polarization unreliable (saturated) and the options reject such candidates
     Weak,       // delivers less than min_power_fraction of the map's irradiance
     TooMany,    // beyond max_lights
+    Suppressed, // the user says it is not a light (a suppressing LightPin, light_pins.hpp)
 };
 
 const char* toString(RejectionReason reason);

@@ -69,6 +69,8 @@ FramePipeline::FramePipeline(FramePipelineOptions options)
       local_sampler_(options_.local_samples)
 {
     validate(options_.detection);
+    for (std::size_t k = 0; k < options_.light_pins.size(); ++k)
+        validate(options_.light_pins[k], "frame pipeline: light_pins[" + std::to_string(k) + "]");
     for (std::size_t s = 0; s < kStageCount; ++s)
         if (options_.interval[s] < 1)
             throw Error(std::string("frame pipeline: the interval of stage '") + toString(static_cast<Stage>(s)) +
@@ -163,8 +165,12 @@ const FrameOutputs& FramePipeline::process(const Frame* panorama_frame, const Fr
             runPanoramaStages(due);
         runPrefilter(due);
     }
-    if (out_.lights_updated)
+    if (out_.lights_updated) {
         out_.estimate.timestamp_s = out_.timestamp_s; // the capture time of the frame it stands for
+        // Once per new estimate (a kept one has them already): the filter tracks the detector's
+        // lights, and the user's word stands over both.
+        applyLightPins(out_.estimate, options_.light_pins);
+    }
     if (!cube_.empty())
         out_.cube_map = &cube_;
     if (ar_frame) {

@@ -10,6 +10,7 @@
 #include <lumis/core/environment/specular_prefilter.hpp>
 #include <lumis/core/lights/detect_incident_lights.hpp>
 #include <lumis/core/pipeline/frame_change.hpp>
+#include <lumis/core/lights/light_pins.hpp>
 #include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/core/pipeline/pipeline_demand.hpp>
 #include <lumis/core/pipeline/stage_stats.hpp>
@@ -27,6 +28,9 @@ struct FramePipelineOptions {
     LightDetectionOptions detection = liveDetectionOptions();
     bool filter_lights = true;          // temporal filter: stable ids, smoothing, hysteresis
     LightTrackerOptions light_filter;
+    // The user's lights over the detector's (light_pins.hpp), applied after the filter to every
+    // estimate reported; each is checked by the constructor.
+    std::vector<LightPin> light_pins;
     CubeMapUpdateOptions cube_map = liveCubeMapOptions(); // 128² faces, changed faces only
     SpecularPrefilterOptions prefilter;
     LocalSamplerOptions local_samples;
@@ -90,7 +94,7 @@ struct FrameOutputs {
 class FramePipeline {
 public:
     // Throws lumis::Error for inconsistent options (a non-positive interval, a cube size the
-    // prefilter cannot use).
+    // prefilter cannot use, a light pin out of range).
     explicit FramePipeline(FramePipelineOptions options = {});
     ~FramePipeline();
     FramePipeline(const FramePipeline&) = delete;
