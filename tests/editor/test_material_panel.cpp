@@ -49,7 +49,7 @@ struct Fixture {
     {
         Node n;
         n.name = "ball";
-        n.material = MaterialComponent{"every_type", {"GLOW"}, {{"roughness", {0.8}}}};
+        n.material = MaterialComponent{"every_type", {"GLOW"}, {{"roughness", {0.8}}}, {}};
         AddNode add(n);
         doc.apply(add);
         ball = add.id();
@@ -127,7 +127,7 @@ TEST(MaterialPanel, TheShippedMaterialsBuildPanels)
             continue;
         Node n;
         n.name = name;
-        n.material = MaterialComponent{name, {}, {}};
+        n.material = MaterialComponent{name, {}, {}, {}};
         AddNode add(n);
         doc.apply(add);
         const auto panel = buildMaterialPanel(doc, add.id());

@@ -31,7 +31,7 @@ lumis::Node modelNode(const std::string& name, const std::string& model, const s
     n.name = name;
     n.transform.position = position;
     n.model = lumis::ModelComponent{model};
-    n.material = lumis::MaterialComponent{material, {}, {}};
+    n.material = lumis::MaterialComponent{material, {}, {}, {}};
     return n;
 }
 
@@ -259,7 +259,7 @@ TEST(SceneView, AVariantSwitchBuildsOneProgramAndKeepsTheUniforms)
     EXPECT_EQ(programOf(view.transformOf(scene.b)), after);
     // Another material rebuilds that node's state: one program, its schema's uniforms.
     view.resetStats();
-    scene.run<lumis::SetMaterial>(scene.b, lumis::MaterialComponent{"fresnel", {}, {}});
+    scene.run<lumis::SetMaterial>(scene.b, lumis::MaterialComponent{"fresnel", {}, {}, {}});
     EXPECT_EQ(view.stats().programs_built, 1);
     EXPECT_EQ(view.stats().nodes_built, 0);
     EXPECT_EQ(view.stats().models_loaded, 0);
@@ -330,7 +330,7 @@ TEST(SceneView, UndoRestoresMatricesUniformsProgramsAndOrder)
     scene.run<lumis::SetVariant>(scene.b, std::vector<std::string>{"IBL_REFLECTION"});
     scene.run<lumis::SetVisible>(scene.child, false);
     scene.run<lumis::Reparent>(scene.torus, scene.group, 0);
-    scene.run<lumis::SetMaterial>(scene.a, lumis::MaterialComponent{"refraction", {}, {}});
+    scene.run<lumis::SetMaterial>(scene.a, lumis::MaterialComponent{"refraction", {}, {}, {}});
     scene.run<lumis::SetModel>(scene.b, lumis::ModelComponent{kTorus});
     scene.run<lumis::Rename>(scene.group, "renamed");
     lumis::SceneSettings settings = scene.document.settings();
@@ -361,7 +361,7 @@ TEST(SceneView, TheDemandFollowsTheDrawnMaterials)
     EXPECT_FALSE(d.glossy_environment);
     EXPECT_TRUE(d.local_samples.empty());
     // A material that reads the prefiltered environment: the demand has it at once.
-    scene.run<lumis::SetMaterial>(scene.b, lumis::MaterialComponent{"fresnel", {}, {}});
+    scene.run<lumis::SetMaterial>(scene.b, lumis::MaterialComponent{"fresnel", {}, {}, {}});
     EXPECT_TRUE(view.demand().glossy_environment);
     // Hidden, it is not drawn, so not read.
     scene.run<lumis::SetVisible>(scene.b, false);

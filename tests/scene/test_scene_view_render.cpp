@@ -74,7 +74,7 @@ void edit(lumis::SceneDocument& document, lumis::CommandStack& stack)
     torus.transform.position = {0.0, 0.0, 0.35};
     torus.transform.scale = glm::dvec3(0.1);
     torus.model = lumis::ModelComponent{"data/models/torus.glb"};
-    torus.material = lumis::MaterialComponent{"blinn_phong", {}, {{"albedo", {0.2, 0.5, 0.8}}}};
+    torus.material = lumis::MaterialComponent{"blinn_phong", {}, {{"albedo", {0.2, 0.5, 0.8}}}, {}};
     stack.execute(std::make_unique<lumis::AddNode>(torus, sphere));
     stack.execute(std::make_unique<lumis::SetVariant>(sphere, std::vector<std::string>{"PER_VERTEX_LIGHTING"}));
     lumis::Node lamp;
@@ -128,7 +128,7 @@ TEST(LiveArSceneOnADocument, AMaterialThatReadsTheEnvironmentAddsTheCubeMapOnThe
     EXPECT_EQ(first.cube_map, nullptr); // the sample is diffuse: no cube map
     live.apply(first);
 
-    stack.execute(std::make_unique<lumis::SetMaterial>(document.roots().at(0), lumis::MaterialComponent{"fresnel", {}, {}}));
+    stack.execute(std::make_unique<lumis::SetMaterial>(document.roots().at(0), lumis::MaterialComponent{"fresnel", {}, {}, {}}));
     EXPECT_TRUE(live.demand(false).glossy_environment);
     const lumis::FrameOutputs& next = pipeline.process(&pano, nullptr, live.demand(false));
     ASSERT_NE(next.cube_map, nullptr);

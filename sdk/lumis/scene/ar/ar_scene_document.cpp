@@ -47,7 +47,7 @@ SceneDocument sceneDocumentOf(const ArScene& scene)
         node.transform.rotation_deg = object.rotation_deg;
         node.transform.scale = glm::dvec3(object.scale);
         node.model = ModelComponent{relativeToScene(object.model, folder)};
-        node.material = MaterialComponent{object.material, object.variant, object.parameters};
+        node.material = MaterialComponent{object.material, object.variant, object.parameters, {}};
         AddNode add(std::move(node));
         try {
             document.apply(add);

@@ -110,8 +110,10 @@ void DocumentEdit::setModel(NodeId id, const std::optional<ModelComponent>& mode
 void DocumentEdit::setMaterial(NodeId id, const std::optional<MaterialComponent>& material)
 {
     const Node& n = node(id);
-    if (material)
+    if (material) {
         document_detail::checkMaterial(*material, doc_.materials_, doc_.materialsFolder(), describe(n) + " material");
+        document_detail::checkMaterialTextures(*material, doc_.allow_outside_, describe(n) + " material");
+    }
     doc_.nodes_.at(id).material = material;
     doc_.pending_.push_back({ChangeKind::Material, id, {}});
 }
@@ -254,8 +256,10 @@ void DocumentEdit::insert(std::vector<Node> subtree, NodeId parent, std::size_t 
             document_detail::checkAssetPath(n.model->path, doc_.allow_outside_, who + " model.path");
             checkModelLimit(++models);
         }
-        if (n.material)
+        if (n.material) {
             document_detail::checkMaterial(*n.material, doc_.materials_, doc_.materialsFolder(), who + " material");
+            document_detail::checkMaterialTextures(*n.material, doc_.allow_outside_, who + " material");
+        }
         if (n.script)
             document_detail::checkScript(*n.script, doc_.allow_outside_, exists, who + " script");
         if (n.light)

@@ -93,11 +93,27 @@ json settingsJson(const SceneSettings& s, const Writer& w)
         j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
                        {"R", rows}, {"t", vec3(c.translation)}};
     j["catcher"] = {{"z", s.catcher_z}, {"size", s.catcher_size}, {"albedo", vec3(s.catcher_albedo.rgb)}};
-    j["estimate"] = {{"filter_lights", s.estimate.filter_lights}, {"detection_width", s.estimate.detection_width},
-                     {"cube_face_size", s.estimate.cube_face_size}};
+    const EstimateSettings& e = s.estimate;
+    j["estimate"] = {{"filter_lights", e.filter_lights}, {"detection_width", e.detection_width}, {"cube_face_size", e.cube_face_size}};
+    if (e.detection_ratio)
+        j["estimate"]["detection_ratio"] = *e.detection_ratio;
+    if (e.min_power_fraction)
+        j["estimate"]["min_power_fraction"] = *e.min_power_fraction;
+    if (!e.light_pins.empty()) {
+        json pins = json::array();
+        for (const LightPin& pin : e.light_pins) {
+            json pj = {{"match", {pin.match_azimuth_deg, pin.match_elevation_deg}}, {"suppress", pin.suppress}};
+            if (!pin.suppress)
+                pj.update({{"azimuth_deg", pin.azimuth_deg}, {"elevation_deg", pin.elevation_deg}, {"colour", vec3(pin.colour)},
+                           {"irradiance", pin.irradiance}, {"angular_radius_deg", pin.angular_radius_deg}});
+            pins.push_back(std::move(pj));
+        }
+        j["estimate"]["light_pins"] = std::move(pins);
+    }
     if (!s.description.empty())
         j["description"] = s.description;
     for (const auto& [value, key] : {std::pair{&s.frame, "frame"}, std::pair{&s.panorama, "panorama"},
+                                     std::pair{&s.panorama_calibration, "panorama_calibration"},
                                      std::pair{&s.real_mesh, "real_mesh"}, std::pair{&s.materials, "materials"}})
         if (!value->empty())
             j[key] = w.path(*value);
@@ -145,6 +161,12 @@ json nodeJson(const Node& n, const Writer& w)
         for (const auto& [name, values] : n.material->parameters)
             parameters[name] = values;
         j["material"] = {{"name", n.material->name}, {"variant", n.material->variant}, {"parameters", parameters}};
+        if (!n.material->textures.empty()) {
+            json textures = json::object();
+            for (const auto& [slot, file] : n.material->textures)
+                textures[slot] = w.path(file);
+            j["material"]["textures"] = std::move(textures);
+        }
     }
     if (n.script) {
         json properties = json::object();

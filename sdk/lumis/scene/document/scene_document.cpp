@@ -15,6 +15,7 @@ bool SceneSettings::operator==(const SceneSettings& o) const
     const bool same_camera = a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.width == b.width &&
                              a.height == b.height && a.rotation == b.rotation && a.translation == b.translation && a.near == b.near;
     return same_camera && description == o.description && frame == o.frame && panorama == o.panorama &&
+           panorama_calibration == o.panorama_calibration &&
            catcher_z == o.catcher_z && catcher_size == o.catcher_size && catcher_albedo == o.catcher_albedo &&
            real_mesh == o.real_mesh && materials == o.materials && estimate == o.estimate && unknown_keys == o.unknown_keys;
 }

@@ -8,6 +8,7 @@
 // (document/commands.hpp): SceneDocument::apply runs one unrecorded (a script at play time), a
 // CommandStack runs it with undo/redo. Every change is announced to the listeners with what it
 // touched, so a view updates only that.
+#include <lumis/core/lights/light_pins.hpp>
 #include <lumis/core/spatial/pinhole_camera.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 
@@ -34,6 +35,8 @@ inline constexpr std::size_t kMaxSceneDocumentText = 4096; // bytes of a name, p
 inline constexpr int kMaxSceneDocumentProperties = 256;    // exposed properties of one script
 inline constexpr int kMaxSceneDocumentCameraSide = 8192;   // camera width and height, pixels
 inline constexpr long long kMaxSceneDocumentCameraPixels = 32ll << 20; // width × height
+inline constexpr int kMaxSceneDocumentLightPins = 64;      // settings.estimate.light_pins
+inline constexpr int kMaxSceneDocumentTextures = 16;       // texture slots set on one material
 
 // Stable for the life of a document and saved with it; never reused (a removed node's id stays
 // retired, and undo brings the node back under it). 0 is "no node".
@@ -56,6 +59,7 @@ struct MaterialComponent {
     std::string name = "lambert";                          // a definition of the material library
     std::vector<std::string> variant;                      // switched-on defines, e.g. "IBL_FRESNEL"
     std::map<std::string, std::vector<double>> parameters; // set values only (the rest: the schema's defaults)
+    std::map<std::string, std::string> textures;           // texture slot → image, relative to the scene file's folder
     bool operator==(const MaterialComponent&) const = default;
 };
 
@@ -113,6 +117,10 @@ struct EstimateSettings {
     bool filter_lights = true; // the temporal light filter (stable ids, smoothing, hysteresis)
     int detection_width = 0;   // light detection's working width, pixels (0: the pipeline's default)
     int cube_face_size = 0;    // environment cube face, pixels (0: the pipeline's default)
+    // Light detection's thresholds (LightDetectionOptions; unset: the pipeline's default):
+    std::optional<double> detection_ratio;    // a candidate pixel exceeds this × the background, in (1, 1000]
+    std::optional<double> min_power_fraction; // lights delivering less of the map's irradiance are dropped, [0, 1)
+    std::vector<LightPin> light_pins;         // the user's lights over the detector's (light_pins.hpp)
     bool operator==(const EstimateSettings&) const = default;
 };
 
@@ -121,6 +129,7 @@ struct SceneSettings {
     PinholeCamera camera;        // the AR camera (OpenCV K and pose, world → camera); 0 × 0: none yet
     std::string frame;           // the AR camera's frame (an image or a video), relative to the scene's folder
     std::string panorama;        // the 360° source (an image or a video), relative to the scene's folder
+    std::string panorama_calibration; // dual-fisheye calibration of the 360° source (empty: it is equirectangular)
     double catcher_z = 0.0;      // the real floor: the plane z = catcher_z (the shadow catcher)
     double catcher_size = 8.0;   // metres, > 0
     Colour catcher_albedo{glm::dvec3(0.5)};

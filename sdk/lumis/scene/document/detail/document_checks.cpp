@@ -103,6 +103,21 @@ void checkAssetPath(const std::string& path, bool allow_outside, const std::stri
                     "SceneDocumentLoadOptions::allow_assets_outside_scene_folder is set)");
 }
 
+bool isCameraDevice(const std::string& location)
+{
+    constexpr std::string_view prefix = "/dev/video";
+    if (location.size() <= prefix.size() || location.size() > prefix.size() + 3 || location.compare(0, prefix.size(), prefix) != 0)
+        return false;
+    return std::all_of(location.begin() + static_cast<std::ptrdiff_t>(prefix.size()), location.end(),
+                       [](char c) { return c >= '0' && c <= '9'; });
+}
+
+void checkSourceLocation(const std::string& location, bool allow_outside, const std::string& where)
+{
+    if (!isCameraDevice(location))
+        checkAssetPath(location, allow_outside, where);
+}
+
 void checkTransform(const Transform& transform, const std::string& where)
 {
     checkVec3(transform.position, where + ".position");
@@ -189,6 +204,17 @@ void checkScript(const ScriptComponent& script, bool allow_outside, const std::f
     }
 }
 
+void checkMaterialTextures(const MaterialComponent& material, bool allow_outside, const std::string& where)
+{
+    if (material.textures.size() > static_cast<std::size_t>(kMaxSceneDocumentTextures))
+        fail(where + ".textures", std::to_string(material.textures.size()) + " texture slots, more than " +
+                                      std::to_string(kMaxSceneDocumentTextures) + " (kMaxSceneDocumentTextures)");
+    for (const auto& [slot, path] : material.textures) {
+        checkPropertyName(slot, where + ".textures"); // slot names are identifiers too
+        checkAssetPath(path, allow_outside, where + ".textures." + slot);
+    }
+}
+
 void checkLight(const VirtualLightComponent& light, const std::string& where)
 {
     checkColour(light.colour, where + ".colour");
@@ -223,10 +249,15 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
     for (int row = 0; row < 3; ++row)
         checkVec3(glm::dvec3(c.rotation[0][row], c.rotation[1][row], c.rotation[2][row]), where + ".camera.R[" + std::to_string(row) + "]");
     checkVec3(c.translation, where + ".camera.t");
-    for (const auto& [path, name] : {std::pair{&s.frame, "frame"}, std::pair{&s.panorama, "panorama"},
+    for (const auto& [path, name] : {std::pair{&s.frame, "frame"}, std::pair{&s.panorama, "panorama"}})
+        if (!path->empty())
+            checkSourceLocation(*path, allow_outside, where + "." + name);
+    for (const auto& [path, name] : {std::pair{&s.panorama_calibration, "panorama_calibration"},
                                      std::pair{&s.real_mesh, "real_mesh"}, std::pair{&s.materials, "materials"}})
         if (!path->empty())
             checkAssetPath(*path, allow_outside, where + "." + name);
+    if (!s.panorama_calibration.empty() && s.panorama.empty())
+        fail(where + ".panorama_calibration", "names a dual-fisheye calibration but the scene has no 360° source (settings.panorama)");
     checkFinite(s.catcher_z, where + ".catcher.z");
     checkFinite(s.catcher_size, where + ".catcher.size");
     if (s.catcher_size <= 0.0)
@@ -238,6 +269,21 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
     if (s.estimate.cube_face_size != 0 && (s.estimate.cube_face_size < 8 || s.estimate.cube_face_size > 2048))
         fail(where + ".estimate.cube_face_size", "expected 0 (the default) or 8 to 2048 pixels, not " +
                                                      std::to_string(s.estimate.cube_face_size));
+    if (const std::optional<double>& r = s.estimate.detection_ratio) {
+        checkFinite(*r, where + ".estimate.detection_ratio");
+        if (*r <= 1.0 || *r > 1000.0)
+            fail(where + ".estimate.detection_ratio", "expected a ratio to the background in (1, 1000], not " + number(*r));
+    }
+    if (const std::optional<double>& f = s.estimate.min_power_fraction) {
+        checkFinite(*f, where + ".estimate.min_power_fraction");
+        if (*f < 0.0 || *f >= 1.0)
+            fail(where + ".estimate.min_power_fraction", "expected a fraction of the map's irradiance in [0, 1), not " + number(*f));
+    }
+    if (s.estimate.light_pins.size() > static_cast<std::size_t>(kMaxSceneDocumentLightPins))
+        fail(where + ".estimate.light_pins", std::to_string(s.estimate.light_pins.size()) + " pins, more than " +
+                                                 std::to_string(kMaxSceneDocumentLightPins) + " (kMaxSceneDocumentLightPins)");
+    for (std::size_t i = 0; i < s.estimate.light_pins.size(); ++i)
+        validate(s.estimate.light_pins[i], where + ".estimate.light_pins[" + std::to_string(i) + "]");
 }
 
 } // namespace lumis::document_detail

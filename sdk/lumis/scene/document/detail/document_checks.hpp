@@ -18,6 +18,12 @@ void checkFinite(double value, const std::string& where);
 // scene's folder with "..".
 void checkAssetPath(const std::string& path, bool allow_outside, const std::string& where);
 
+// Where a camera's frames come from (settings.frame, settings.panorama): a V4L2 device
+// "/dev/videoN" (always allowed: it is a camera, not an asset), else an asset path (a file, a
+// folder of images or a printf pattern such as "frames/%04d.exr").
+bool isCameraDevice(const std::string& location);
+void checkSourceLocation(const std::string& location, bool allow_outside, const std::string& where);
+
 void checkTransform(const Transform& transform, const std::string& where);
 void checkColour(const Colour& colour, const std::string& where);
 // The name in the library, the variant's switches among its defines (at most one of each
@@ -25,6 +31,9 @@ void checkColour(const Colour& colour, const std::string& where);
 // where.name (or `name_where`), where.variant[i] and where.parameters.NAME.
 void checkMaterial(const MaterialComponent& material, const MaterialLibrary& library, const std::string& library_folder,
                    const std::string& where, const std::string& name_where = {});
+// The texture slots' names (identifiers) and image paths (checkAssetPath); at most
+// kMaxSceneDocumentTextures.
+void checkMaterialTextures(const MaterialComponent& material, bool allow_outside, const std::string& where);
 // A property name: a Lua identifier of at most 64 characters.
 void checkPropertyName(const std::string& name, const std::string& where);
 // `known_id` answers for NodeRef values: whether the document has handed that id out (a

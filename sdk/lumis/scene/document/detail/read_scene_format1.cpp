@@ -12,18 +12,49 @@ namespace lumis::document_detail {
 namespace {
 
 constexpr std::string_view kTopKeys[] = {"lumis_scene", "next_id", "settings", "nodes"};
-constexpr std::string_view kSettingsKeys[] = {"description", "camera", "frame", "panorama", "catcher",
-                                              "real_mesh", "materials", "estimate"};
-constexpr std::string_view kEstimateKeys[] = {"filter_lights", "detection_width", "cube_face_size"};
+constexpr std::string_view kSettingsKeys[] = {"description", "camera", "frame", "panorama", "panorama_calibration",
+                                              "catcher", "real_mesh", "materials", "estimate"};
+constexpr std::string_view kEstimateKeys[] = {"filter_lights", "detection_width", "cube_face_size",
+                                              "detection_ratio", "min_power_fraction", "light_pins"};
+constexpr std::string_view kLightPinKeys[] = {"match", "suppress", "azimuth_deg", "elevation_deg", "colour",
+                                              "irradiance", "angular_radius_deg"};
 constexpr std::string_view kNodeKeys[] = {"id", "name", "description", "parent", "visible", "transform",
                                           "model", "material", "script", "light"};
 constexpr std::string_view kTransformKeys[] = {"position", "rotation_deg", "scale"};
 constexpr std::string_view kModelKeys[] = {"path"};
-constexpr std::string_view kMaterialKeys[] = {"name", "variant", "parameters"};
+constexpr std::string_view kMaterialKeys[] = {"name", "variant", "parameters", "textures"};
 constexpr std::string_view kScriptKeys[] = {"path", "properties"};
 constexpr std::string_view kLightKeys[] = {"kind", "colour", "intensity", "range", "spot_angle_deg", "enabled"};
 
 constexpr long long kMaxId = 1ll << 53; // ids are JSON numbers: exact as doubles below 2^53
+
+// {"match": [azimuth, elevation], "suppress": false, "azimuth_deg", "elevation_deg", "colour",
+// "irradiance", "angular_radius_deg"}: match is required, the values are checked by validate().
+LightPin readLightPin(const SceneJson& in, const std::string& p, const json& j)
+{
+    in.checkKeys(j, p, kLightPinKeys);
+    LightPin pin;
+    const json& match = in.field(j, p, "match");
+    if (!match.is_array() || match.size() != 2)
+        in.fail(p + ".match", "expected [azimuth_deg, elevation_deg] of the detected light the pin stands for");
+    pin.match_azimuth_deg = in.number(p + ".match[0]", match[0]);
+    pin.match_elevation_deg = in.number(p + ".match[1]", match[1]);
+    pin.azimuth_deg = pin.match_azimuth_deg;
+    pin.elevation_deg = pin.match_elevation_deg;
+    if (const json* v = in.optional(j, "suppress"))
+        pin.suppress = in.boolean(p + ".suppress", *v);
+    if (const json* v = in.optional(j, "azimuth_deg"))
+        pin.azimuth_deg = in.number(p + ".azimuth_deg", *v);
+    if (const json* v = in.optional(j, "elevation_deg"))
+        pin.elevation_deg = in.number(p + ".elevation_deg", *v);
+    if (const json* v = in.optional(j, "colour"))
+        pin.colour = in.vec3(p + ".colour", *v);
+    if (const json* v = in.optional(j, "irradiance"))
+        pin.irradiance = in.number(p + ".irradiance", *v);
+    if (const json* v = in.optional(j, "angular_radius_deg"))
+        pin.angular_radius_deg = in.number(p + ".angular_radius_deg", *v);
+    return pin; // checkSettings validates it with the document's wording
+}
 
 SceneSettings readSettings(const SceneJson& in, const json& j)
 {
@@ -35,9 +66,11 @@ SceneSettings readSettings(const SceneJson& in, const json& j)
     if (const json* v = in.optional(j, "camera"))
         s.camera = in.camera(p + ".camera", *v);
     if (const json* v = in.optional(j, "frame"))
-        s.frame = in.assetFile(p + ".frame", *v, "AR camera frame");
+        s.frame = in.sourceLocation(p + ".frame", *v, "AR camera frame");
     if (const json* v = in.optional(j, "panorama"))
-        s.panorama = in.assetFile(p + ".panorama", *v, "panorama");
+        s.panorama = in.sourceLocation(p + ".panorama", *v, "panorama");
+    if (const json* v = in.optional(j, "panorama_calibration"))
+        s.panorama_calibration = in.assetFile(p + ".panorama_calibration", *v, "dual-fisheye calibration");
     if (const json* v = in.optional(j, "real_mesh"))
         s.real_mesh = in.assetFile(p + ".real_mesh", *v, "real-scene mesh");
     if (const json* v = in.optional(j, "materials"))
@@ -52,6 +85,20 @@ SceneSettings readSettings(const SceneJson& in, const json& j)
             s.estimate.detection_width = static_cast<int>(in.wholeNumber(p + ".estimate.detection_width", *v, 0, 8192));
         if (const json* v = in.optional(*e, "cube_face_size"))
             s.estimate.cube_face_size = static_cast<int>(in.wholeNumber(p + ".estimate.cube_face_size", *v, 0, 2048));
+        if (const json* v = in.optional(*e, "detection_ratio"))
+            s.estimate.detection_ratio = in.number(p + ".estimate.detection_ratio", *v);
+        if (const json* v = in.optional(*e, "min_power_fraction"))
+            s.estimate.min_power_fraction = in.number(p + ".estimate.min_power_fraction", *v);
+        if (const json* pins = in.optional(*e, "light_pins")) {
+            const std::string at = p + ".estimate.light_pins";
+            if (!pins->is_array())
+                in.fail(at, "expected an array of pins");
+            if (pins->size() > static_cast<std::size_t>(kMaxSceneDocumentLightPins))
+                in.fail(at, std::to_string(pins->size()) + " pins, more than " + std::to_string(kMaxSceneDocumentLightPins) +
+                                " (kMaxSceneDocumentLightPins)");
+            for (std::size_t i = 0; i < pins->size(); ++i)
+                s.estimate.light_pins.push_back(readLightPin(in, at + "[" + std::to_string(i) + "]", (*pins)[i]));
+        }
     }
     checkSettings(s, in.allowOutside(), in.where(p));
     return s;
@@ -141,7 +188,14 @@ Node readNode(const SceneJson& in, const std::string& p, const json& j, const Lo
             for (const auto& [name, value] : parameters->items())
                 material.parameters[name] = in.numbers(at + ".parameters." + name, value);
         }
+        if (const json* textures = in.optional(*m, "textures")) {
+            if (!textures->is_object())
+                in.fail(at + ".textures", "expected an object of slot: image file");
+            for (const auto& [slot, file] : textures->items())
+                material.textures[slot] = in.assetFile(at + ".textures." + slot, file, "texture");
+        }
         checkMaterial(material, scene.library, scene.library_folder, in.where(at));
+        checkMaterialTextures(material, in.allowOutside(), in.where(at));
         n.material = std::move(material);
     }
     if (const json* s = in.optional(j, "script")) {

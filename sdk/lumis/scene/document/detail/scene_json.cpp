@@ -163,6 +163,18 @@ std::string SceneJson::assetFile(const std::string& path, const json& j, const c
     return name;
 }
 
+std::string SceneJson::sourceLocation(const std::string& path, const json& j, const char* what) const
+{
+    if (!j.is_string() || j.get<std::string>().empty())
+        fail(path, "expected a file, a folder, a pattern such as frames/%04d.exr, or a camera /dev/videoN");
+    const std::string name = j.get<std::string>();
+    checkSourceLocation(name, allowOutside(), where(path));
+    std::error_code ec;
+    if (isCameraDevice(name) || name.find('%') != std::string::npos || std::filesystem::is_directory(resolve(name), ec))
+        return name;
+    return assetFile(path, j, what);
+}
+
 std::string SceneJson::assetFolder(const std::string& path, const json& j) const
 {
     if (!j.is_string() || j.get<std::string>().empty())

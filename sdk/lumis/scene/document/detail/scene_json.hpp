@@ -55,6 +55,9 @@ public:
     // folder), and the same resolved against the scene's folder.
     std::string assetFile(const std::string& path, const json& j, const char* what) const;
     std::string assetFolder(const std::string& path, const json& j) const;
+    // A camera's frames (checkSourceLocation): a V4L2 device, a file, a folder of images, or a
+    // printf pattern (its frames are checked when the source opens).
+    std::string sourceLocation(const std::string& path, const json& j, const char* what) const;
     std::string resolve(const std::string& asset) const;
 
     PinholeCamera camera(const std::string& path, const json& j) const;
