@@ -118,6 +118,12 @@ void applyEstimateSettings(const EstimateSettings& settings, FramePipelineOption
         options.cube_map.size = settings.cube_face_size;
     if (!settings.filter_lights)
         options.filter_lights = false;
+    // Unset thresholds keep the options' own (the pipeline's defaults).
+    if (settings.detection_ratio)
+        options.detection.detection_ratio = *settings.detection_ratio;
+    if (settings.min_power_fraction)
+        options.detection.min_power_fraction = *settings.min_power_fraction;
+    options.light_pins = settings.light_pins;
 }
 
 ArRenderResult renderArScene(const SceneDocument& document, int width, int height)
