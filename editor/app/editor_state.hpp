@@ -5,6 +5,7 @@
 #include "file_dialog.hpp"
 #include "gl_texture.hpp"
 #include "preview_renderer.hpp"
+#include "scene_overlays.hpp" // OVERLAY
 #include "viewport_renderer.hpp"
 
 #include <editor/core/editor_session.hpp>
@@ -68,6 +69,8 @@ struct EditorState {
     GizmoSpace gizmo_space = GizmoSpace::World;
     GizmoSnap snap;
     std::optional<GizmoDrag> drag;
+    // OVERLAY: the real planes and mesh over the picture, and the geometry "drop on plane" uses
+    SceneOverlays overlays;
 
     // Behaviours
     bool playing = false;

@@ -58,6 +58,7 @@ void drawMainMenu(EditorState& state)
         ImGui::MenuItem("Lights", nullptr, &state.show_lights);
         ImGui::MenuItem("Timing", nullptr, &state.show_timing);
         ImGui::MenuItem("Shortcuts", chordText(Action::Help).c_str(), &state.show_help);
+        drawOverlayMenuItems(state, state.free_camera || !state.viewport || !state.viewport->hasArCamera()); // OVERLAY
         ImGui::EndMenu();
     }
     ImGui::Separator();

@@ -36,5 +36,7 @@ void saveSceneAs(EditorState& state, const std::string& path);
 void requestQuit(EditorState& state);
 void undo(EditorState& state);
 void redo(EditorState& state);
+// OVERLAY: "drop on plane" for the selected node (the viewport's button; a shortcut can call it).
+void dropSelectedOnPlane(EditorState& state);
 
 } // namespace lumis::editor

@@ -1,6 +1,7 @@
 // The scene tree: the hierarchy, click to select (Ctrl adds), drag onto a node to reparent it
-// (keeping its place in the world), a visibility box per node, and rename / duplicate / delete
-// in its context menu; buttons to add a glTF model (file browser) or a virtual light.
+// or onto the gap before / after it to put it there among its siblings (keeping its place in
+// the world), a visibility box per node, and rename / duplicate / delete in its context menu;
+// buttons to add a glTF model (file browser) or a virtual light.
 #include "panels.hpp"
 
 #include <editor/core/scene_tree_ops.hpp>
@@ -9,6 +10,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace lumis::editor {
@@ -18,6 +20,7 @@ constexpr const char* kNodePayload = "LUMIS_NODE";
 
 struct TreeAction {
     NodeId drop_dragged = kNoNode, drop_target = kNoNode;
+    DropPlace drop_place = DropPlace::Into;
     bool drop_to_root = false;
     NodeId duplicate = kNoNode, remove = kNoNode, visibility = kNoNode;
     bool visible = true;
@@ -45,6 +48,7 @@ void drawNode(EditorState& state, const Node& node, TreeAction& action)
     if (node.script)
         label += "  [lua]";
     const bool open = ImGui::TreeNodeEx("node", flags, "%s", label.c_str());
+    const ImVec2 row_min = ImGui::GetItemRectMin(), row_max = ImGui::GetItemRectMax();
     if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) {
         if (ImGui::GetIO().KeyCtrl)
             state.selection->toggle(node.id);
@@ -57,9 +61,24 @@ void drawNode(EditorState& state, const Node& node, TreeAction& action)
         ImGui::EndDragDropSource();
     }
     if (ImGui::BeginDragDropTarget()) {
-        if (const ImGuiPayload* payload = ImGui::AcceptDragDropPayload(kNodePayload)) {
-            action.drop_dragged = *static_cast<const NodeId*>(payload->Data);
-            action.drop_target = node.id;
+        // The row's top and bottom quarters are the gaps before and after it, the middle is "into".
+        const float fraction = (ImGui::GetIO().MousePos.y - row_min.y) / std::max(1.0f, row_max.y - row_min.y);
+        const DropPlace place = dropPlaceInRow(fraction);
+        if (const ImGuiPayload* payload = ImGui::AcceptDragDropPayload(
+                kNodePayload, ImGuiDragDropFlags_AcceptBeforeDelivery | ImGuiDragDropFlags_AcceptNoDrawDefaultRect)) {
+            ImDrawList* draw = ImGui::GetWindowDrawList();
+            const ImU32 colour = ImGui::GetColorU32(ImGuiCol_DragDropTarget);
+            if (place == DropPlace::Into) {
+                draw->AddRect(row_min, row_max, colour, 0.0f, 0, 2.0f);
+            } else {
+                const float y = place == DropPlace::Before ? row_min.y : row_max.y;
+                draw->AddLine(ImVec2(row_min.x, y), ImVec2(row_max.x, y), colour, 3.0f);
+            }
+            if (payload->IsDelivery()) {
+                action.drop_dragged = *static_cast<const NodeId*>(payload->Data);
+                action.drop_target = node.id;
+                action.drop_place = place;
+            }
         }
         ImGui::EndDragDropTarget();
     }
@@ -136,11 +155,12 @@ void drawSceneTree(EditorState& state, const Layout& layout)
             setNodeVisible(commands, action.visibility, action.visible);
         if (action.drop_dragged != kNoNode) {
             const NodeId target = action.drop_to_root ? kNoNode : action.drop_target;
-            const std::string refusal = reparentRefusal(document, action.drop_dragged, target, DropPlace::Into);
+            const DropPlace place = action.drop_to_root ? DropPlace::Into : action.drop_place;
+            const std::string refusal = reparentRefusal(document, action.drop_dragged, target, place);
             if (!refusal.empty())
                 state.error(refusal);
             else
-                reparentByDrop(commands, document, action.drop_dragged, target, DropPlace::Into, true);
+                reparentByDrop(commands, document, action.drop_dragged, target, place, true);
         }
         if (action.duplicate != kNoNode) {
             const std::vector<NodeId> copies = duplicateNodes(commands, document, {action.duplicate});

@@ -1,5 +1,6 @@
 // The viewport: the AR composite (or the free camera's view), click to select, the gizmo drawn
-// with ImGui's draw list and driven by editor/core's gizmo maths, snapping, drop on the plane.
+// with ImGui's draw list and driven by editor/core's gizmo maths, snapping, drop on the plane,
+// the real planes and mesh drawn over the picture (scene_overlays.hpp).
 #include "panels.hpp"
 
 #include <editor/core/picking.hpp>
@@ -13,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace lumis::editor {
 namespace {
@@ -78,31 +80,6 @@ void switchToFree(EditorState& state)
     state.free_camera = true;
 }
 
-void dropOnPlane(EditorState& state)
-{
-    const NodeId node = state.selected();
-    if (node == kNoNode)
-        return;
-    const SceneDocument& document = state.session.document();
-    const std::optional<Aabb> bounds = subtreeWorldBounds(state.viewport->scene().view(), document, node);
-    if (!bounds) {
-        state.error("drop on plane: the selected node has no model to rest on a plane");
-        return;
-    }
-    const std::optional<DropTarget> target = dropTarget(*bounds, document.settings().catcher_z, {});
-    if (!target) {
-        state.error("drop on plane: no horizontal plane under the node");
-        return;
-    }
-    try {
-        state.session.commands().execute(
-            std::make_unique<SetTransform>(node, raisedBy(document, node, target->z - bounds->min.z)));
-        state.info("dropped on " + target->label);
-    } catch (const Error& e) {
-        state.error(e.what());
-    }
-}
-
 void drawToolbar(EditorState& state)
 {
     ViewportRenderer& viewport = *state.viewport;
@@ -130,7 +107,10 @@ void drawToolbar(EditorState& state)
     ImGui::Checkbox("Snap", &state.snap.enabled);
     ImGui::SameLine();
     if (ImGui::Button("Drop on plane"))
-        dropOnPlane(state);
+        dropSelectedOnPlane(state);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Let the selected node down onto the first floor or table under it\n"
+                          "(the scene's catcher floor and the planes of its real mesh), else the nearest one");
     ImGui::SameLine();
     if (ImGui::Button("Focus") && state.selected() != kNoNode) {
         if (auto bounds = subtreeWorldBounds(viewport.scene().view(), state.session.document(), state.selected())) {
@@ -207,6 +187,34 @@ void press(EditorState& state, const ViewCamera& camera, const glm::dvec2& point
 
 } // namespace
 
+void dropSelectedOnPlane(EditorState& state)
+{
+    const NodeId node = state.selected();
+    if (node == kNoNode) {
+        state.error("drop on plane: nothing is selected");
+        return;
+    }
+    const SceneDocument& document = state.session.document();
+    const std::optional<Aabb> bounds = subtreeWorldBounds(state.viewport->scene().view(), document, node);
+    if (!bounds) {
+        state.error("drop on plane: the selected node has no model to rest on a plane");
+        return;
+    }
+    const std::optional<DropTarget> target = dropTarget(*bounds, realGeometry(state).planes);
+    if (!target) {
+        state.error("drop on plane: no plane faces up (the scene has no floor)");
+        return;
+    }
+    try {
+        state.session.commands().execute(std::make_unique<SetTransform>(node, raisedBy(document, node, target->dz)));
+        char moved[64];
+        std::snprintf(moved, sizeof moved, "%.3f m %s", std::abs(target->dz), target->dz <= 0.0 ? "down" : "up");
+        state.info("dropped on " + target->label + ", " + moved + (target->under ? "" : " (nothing under it: the nearest plane)"));
+    } catch (const Error& e) {
+        state.error(e.what());
+    }
+}
+
 void drawViewport(EditorState& state, const Layout& layout)
 {
     ImGui::SetNextWindowPos(ImVec2(layout.viewport_x, layout.menu_height));
@@ -278,6 +286,7 @@ void drawViewport(EditorState& state, const Layout& layout)
     if (hovered && io.MouseWheel != 0.0f && state.free_camera)
         state.orbit.zoom(io.MouseWheel);
 
+    drawSceneOverlays(state, camera, state.free_camera || !viewport.hasArCamera(), origin, scale, size);
     drawGizmo(state, camera, origin, scale, pointer, hovered);
     ImGui::End();
 }

@@ -210,7 +210,7 @@ std::string reparentRefusal(const SceneDocument& document, NodeId dragged, NodeI
     return {};
 }
 
-void reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId dragged, NodeId target, DropPlace place,
+bool reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId dragged, NodeId target, DropPlace place,
                     bool keep_world)
 {
     const std::string refusal = reparentRefusal(document, dragged, target, place);
@@ -227,6 +227,12 @@ void reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId d
         if (from < index)
             --index;
     }
+    if (parent == document.node(dragged)->parent) { // the same parent: is it a move at all?
+        const std::vector<NodeId>& list = siblingsOf(document, parent);
+        const std::size_t to = std::min(index, list.size() - 1); // Reparent clamps to the end
+        if (to == indexIn(list, dragged))
+            return false;
+    }
     const glm::dmat4 world = worldMatrix(document, dragged);
     asOneStep(stack, [&] {
         stack.execute(std::make_unique<Reparent>(dragged, parent, index));
@@ -234,6 +240,16 @@ void reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId d
             stack.execute(std::make_unique<SetTransform>(
                 dragged, decompose(glm::inverse(worldMatrix(document, parent)) * world)));
     });
+    return true;
+}
+
+DropPlace dropPlaceInRow(double fraction_down)
+{
+    if (fraction_down < 0.25)
+        return DropPlace::Before;
+    if (fraction_down > 0.75)
+        return DropPlace::After;
+    return DropPlace::Into;
 }
 
 NodeId addModelNode(CommandStack& stack, const SceneDocument& document, const std::string& path, NodeId parent,

@@ -29,9 +29,14 @@ enum class DropPlace { Into, Before, After };
 // Why the drop is refused ("" when allowed): onto itself, into its own subtree (a cycle), too deep.
 std::string reparentRefusal(const SceneDocument& document, NodeId dragged, NodeId target, DropPlace place);
 // Moves it; keep_world keeps where it is in the world (its local transform recomputed under the
-// new parent), else keeps its local transform.
-void reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId dragged, NodeId target,
+// new parent), else keeps its local transform. Returns false, recording nothing, when the node
+// is there already (dropped on the gap right before or after itself).
+bool reparentByDrop(CommandStack& stack, const SceneDocument& document, NodeId dragged, NodeId target,
                     DropPlace place, bool keep_world);
+// Where a drop onto a tree row goes, from the pointer's height in the row (0 its top, 1 its
+// bottom): the top quarter is the gap before the node, the bottom quarter the gap after it (as
+// its next sibling), the middle makes it a child.
+DropPlace dropPlaceInRow(double fraction_down);
 
 // A node with the glTF model at `path` (absolute or relative to the working directory; stored
 // relative to the scene's folder), named after the file, with the default material (lambert),

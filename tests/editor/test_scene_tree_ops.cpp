@@ -257,3 +257,79 @@ TEST(SceneTreeOps, AddLightNode)
     EXPECT_EQ(doc.node(addLightNode(stack, doc, VirtualLightKind::Directional))->name, "directional light");
     EXPECT_THROW(addLightNode(stack, doc, VirtualLightKind::Point, 999), Error);
 }
+
+// Reordering siblings by dropping a node on the gap before or after another (the tree panel's
+// top and bottom quarters of a row).
+TEST(TreeReorder, TheRowsQuartersAreBeforeIntoAndAfter)
+{
+    EXPECT_EQ(dropPlaceInRow(0.0), DropPlace::Before);
+    EXPECT_EQ(dropPlaceInRow(0.24), DropPlace::Before);
+    EXPECT_EQ(dropPlaceInRow(0.25), DropPlace::Into);
+    EXPECT_EQ(dropPlaceInRow(0.5), DropPlace::Into);
+    EXPECT_EQ(dropPlaceInRow(0.75), DropPlace::Into);
+    EXPECT_EQ(dropPlaceInRow(0.76), DropPlace::After);
+    EXPECT_EQ(dropPlaceInRow(1.0), DropPlace::After);
+}
+
+TEST(TreeReorder, MovesAmongSiblingsAsOneUndoStep)
+{
+    SceneDocument doc = test::emptyDocument();
+    const NodeId room = addNode(doc, "room");
+    const NodeId a = addNode(doc, "a", room), b = addNode(doc, "b", room), c = addNode(doc, "c", room);
+    CommandStack stack(doc);
+    int reparented = 0;
+    doc.subscribe([&](const Change& change) { reparented += change.kind == ChangeKind::Reparented; });
+    // c to the front (before a), then a to the end (after c … after b).
+    EXPECT_TRUE(reparentByDrop(stack, doc, c, a, DropPlace::Before, true));
+    EXPECT_EQ(namesOf(doc, doc.node(room)->children), (std::vector<std::string>{"c", "a", "b"}));
+    EXPECT_TRUE(reparentByDrop(stack, doc, a, b, DropPlace::After, true));
+    EXPECT_EQ(namesOf(doc, doc.node(room)->children), (std::vector<std::string>{"c", "b", "a"}));
+    EXPECT_EQ(reparented, 2);
+    EXPECT_EQ(stack.size(), 2u);
+    EXPECT_EQ(doc.node(a)->parent, room);
+    stack.undo();
+    EXPECT_EQ(namesOf(doc, doc.node(room)->children), (std::vector<std::string>{"c", "a", "b"}));
+    stack.undo();
+    EXPECT_EQ(namesOf(doc, doc.node(room)->children), (std::vector<std::string>{"a", "b", "c"}));
+    stack.redo();
+    EXPECT_EQ(namesOf(doc, doc.node(room)->children), (std::vector<std::string>{"c", "a", "b"}));
+}
+
+TEST(TreeReorder, DroppingOnItsOwnGapRecordsNothing)
+{
+    SceneDocument doc = test::emptyDocument();
+    const NodeId a = addNode(doc, "a"), b = addNode(doc, "b"), c = addNode(doc, "c");
+    CommandStack stack(doc);
+    EXPECT_FALSE(reparentByDrop(stack, doc, b, a, DropPlace::After, true));  // the gap between a and b
+    EXPECT_FALSE(reparentByDrop(stack, doc, b, c, DropPlace::Before, true)); // the gap between b and c
+    EXPECT_FALSE(reparentByDrop(stack, doc, c, b, DropPlace::After, false));  // right after b: where it is
+    EXPECT_EQ(stack.size(), 0u);
+    EXPECT_FALSE(stack.canUndo());
+    EXPECT_EQ(namesOf(doc, doc.roots()), (std::vector<std::string>{"a", "b", "c"}));
+    // Into its own parent when it is the last child already: nothing; when it is not: to the end.
+    const NodeId x = addNode(doc, "x", a), y = addNode(doc, "y", a);
+    EXPECT_FALSE(reparentByDrop(stack, doc, y, a, DropPlace::Into, true));
+    EXPECT_TRUE(reparentByDrop(stack, doc, x, a, DropPlace::Into, true));
+    EXPECT_EQ(namesOf(doc, doc.node(a)->children), (std::vector<std::string>{"y", "x"}));
+    EXPECT_EQ(stack.size(), 1u);
+}
+
+TEST(TreeReorder, BeforeAnotherParentsChildMovesItThereKeepingItsWorldPlace)
+{
+    SceneDocument doc = test::emptyDocument();
+    Transform lifted;
+    lifted.position = {0, 0, 1};
+    const NodeId shelf = addNode(doc, "shelf", kNoNode, lifted);
+    const NodeId cup = addNode(doc, "cup", shelf), plate = addNode(doc, "plate", shelf);
+    Transform here;
+    here.position = {0.5, 0, 0};
+    const NodeId ball = addNode(doc, "ball", kNoNode, here);
+    CommandStack stack(doc);
+    EXPECT_TRUE(reparentByDrop(stack, doc, ball, plate, DropPlace::Before, true));
+    EXPECT_EQ(namesOf(doc, doc.node(shelf)->children), (std::vector<std::string>{"cup", "ball", "plate"}));
+    test::expectNear(doc.node(ball)->transform.position, {0.5, 0, -1}); // the same place in the world
+    (void)cup;
+    stack.undo();
+    EXPECT_EQ(namesOf(doc, doc.roots()), (std::vector<std::string>{"shelf", "ball"}));
+    test::expectNear(doc.node(ball)->transform.position, {0.5, 0, 0});
+}
