@@ -89,7 +89,7 @@ public:
         return command.id();
     }
 
-    void setMaterial(NodeId node, MaterialComponent material = {"paint", {}, {}})
+    void setMaterial(NodeId node, MaterialComponent material = {"paint", {}, {}, {}})
     {
         SetMaterial command(node, std::move(material));
         doc.apply(command);
