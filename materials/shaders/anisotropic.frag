@@ -10,12 +10,13 @@ uniform float u_nv;
 void main()
 {
     vec3 n = surfaceNormal();
+    vec3 albedo = baseColor(u_albedo);
     vec3 v = viewDirection();
     vec3 t = normalize(v_world_tangent.xyz - n * dot(n, v_world_tangent.xyz));
     vec3 b = cross(n, t) * v_world_tangent.w;
     float nv = max(dot(n, v), 1e-4);
     float shadow = shadowFactor();
-    vec3 radiance = u_ambient_strength * u_albedo / PI * shIrradiance(n);
+    vec3 radiance = u_ambient_strength * albedo / PI * shIrradiance(n);
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
@@ -31,7 +32,7 @@ void main()
         vec3 fresnel = u_specular + (1.0 - u_specular) * pow(1.0 - hk, 5.0);
         vec3 specular = sqrt((u_nu + 1.0) * (u_nv + 1.0)) / (8.0 * PI) * pow(nh, exponent) /
                         (hk * max(nl, nv)) * fresnel;
-        vec3 diffuse = 28.0 * u_albedo / (23.0 * PI) * (1.0 - u_specular) * (1.0 - pow(1.0 - 0.5 * nl, 5.0)) *
+        vec3 diffuse = 28.0 * albedo / (23.0 * PI) * (1.0 - u_specular) * (1.0 - pow(1.0 - 0.5 * nl, 5.0)) *
                        (1.0 - pow(1.0 - 0.5 * nv, 5.0));
         radiance += (diffuse + specular) * u_light_irradiance[k] * nl * (u_light_shadowed[k] > 0.5 ? shadow : 1.0);
     }

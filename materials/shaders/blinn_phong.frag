@@ -8,8 +8,9 @@ uniform float u_shininess;
 void main()
 {
     vec3 n = surfaceNormal();
+    vec3 albedo = baseColor(u_albedo);
     vec3 v = viewDirection();
-    vec3 radiance = u_albedo / PI * fragmentDiffuseLight(n);
+    vec3 radiance = albedo / PI * fragmentDiffuseLight(n);
     float shadow = shadowFactor();
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)

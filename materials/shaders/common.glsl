@@ -118,6 +118,21 @@ vec3 surfaceNormal()
     return n;
 }
 
+#ifdef BASE_COLOR_MAP
+uniform sampler2D u_base_color_map;         // kBaseColorTextureUnit: sRGB texels, linear when sampled (white when unset)
+#endif
+
+// The surface's diffuse colour: the material's albedo, times the base colour map's texel with
+// BASE_COLOR_MAP (a node's texture slot, or the glTF model's own base colour texture).
+vec3 baseColor(vec3 albedo)
+{
+#ifdef BASE_COLOR_MAP
+    return albedo * texture2D(u_base_color_map, v_uv).rgb;
+#else
+    return albedo;
+#endif
+}
+
 vec3 viewDirection() { return normalize(u_camera_position - v_world_position); }
 
 // Diffuse irradiance at this fragment (per vertex or per fragment), shadows applied.

@@ -6,6 +6,7 @@ uniform vec3 u_albedo;
 void main()
 {
     vec3 n = surfaceNormal();
-    vec3 radiance = u_albedo / PI * fragmentDiffuseLight(n) + imageBasedLight(n, viewDirection(), 1.5, 0.0);
+    vec3 albedo = baseColor(u_albedo);
+    vec3 radiance = albedo / PI * fragmentDiffuseLight(n) + imageBasedLight(n, viewDirection(), 1.5, 0.0);
     gl_FragColor = outputColor(radiance, 1.0);
 }

@@ -10,12 +10,12 @@
 #include <lumis/core/image/image_header.hpp>
 #include <lumis/scene/gltf/detail/gltf_input_checks.hpp>
 #include <lumis/scene/gltf/detail/tangent_space.hpp>
+#include <lumis/scene/materials/detail/material_textures.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
 
 #include <osg/BlendFunc>
 #include <osg/Geode>
 #include <osg/Geometry>
-#include <osg/Image>
 #include <osg/Material>
 #include <osg/MatrixTransform>
 #include <osg/Notify>
@@ -340,21 +340,10 @@ osg::ref_ptr<osg::Texture2D> Converter::texture(int index, bool srgb, const std:
     }
     // Pixel rows go up in the order stb decoded them (top row first), so glTF's uv (0, 0) — the
     // top-left corner — lands on GL's t = 0: no flip of either the image or the UVs is needed.
-    static constexpr GLenum kFormats[] = {GL_LUMINANCE, GL_LUMINANCE_ALPHA, GL_RGB, GL_RGBA};
-    const GLenum format = kFormats[decoded.component - 1];
-    const GLenum type = decoded.bits == 8 ? GL_UNSIGNED_BYTE : GL_UNSIGNED_SHORT;
-    auto* pixels = new unsigned char[needed];
-    std::memcpy(pixels, decoded.image.data(), needed);
-    osg::ref_ptr<osg::Image> image = new osg::Image;
-    image->setImage(decoded.width, decoded.height, 1, static_cast<GLint>(format), format, type, pixels,
-                    osg::Image::USE_NEW_DELETE);
-    image->setFileName(decoded.uri.rfind("data:", 0) == 0 ? decoded.name : decoded.uri);
-
-    osg::ref_ptr<osg::Texture2D> texture2d = new osg::Texture2D(image);
-    if (srgb && decoded.bits == 8 && decoded.component >= 3) { // colour textures are sRGB in glTF
-        texture2d->setInternalFormatMode(osg::Texture::USE_USER_DEFINED_FORMAT);
-        texture2d->setInternalFormat(decoded.component == 4 ? GL_SRGB8_ALPHA8 : GL_SRGB8);
-    }
+    // Colour textures are sRGB in glTF.
+    osg::ref_ptr<osg::Texture2D> texture2d = material_detail::makeTexture2D(
+        decoded.width, decoded.height, decoded.component, decoded.bits, decoded.image.data(), srgb,
+        decoded.uri.rfind("data:", 0) == 0 ? decoded.name : decoded.uri);
     // No sampler: glTF's defaults (repeat; filters up to us: trilinear).
     const tinygltf::Sampler* given = element(model_.samplers, source->sampler);
     const tinygltf::Sampler sampler = given != nullptr ? *given : tinygltf::Sampler{};

@@ -3,6 +3,7 @@
 #include <lumis/core/error.hpp>
 #include <lumis/core/io/file_io.hpp>
 #include <lumis/scene/gltf/detail/gltf_input_checks.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -111,7 +112,69 @@ void requireKeys(const std::string& file, const std::string& path, const json& j
             fail(file, path + "." + key, "unknown key");
 }
 
+// A texture slot name: a key of the scene's "textures" object, and a Lua identifier as the
+// document checks it (letters, digits and _, not starting with a digit, at most 64).
+bool isSlotName(const std::string& name)
+{
+    const auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+    return !name.empty() && name.size() <= 64 && letter(name[0]) &&
+           std::all_of(name.begin(), name.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
+std::string samplerNames()
+{
+    std::string names;
+    for (const char* s : kMaterialTextureSamplers)
+        names += (names.empty() ? "" : ", ") + std::string(s);
+    return names;
+}
+
+MaterialTextureSlot readTextureSlot(const std::string& file, const std::string& path, const json& sj,
+                                    const std::vector<std::string>& defines)
+{
+    if (!sj.is_object())
+        fail(file, path, "expected an object");
+    requireKeys(file, path, sj, {"name", "label", "group", "sampler", "colour_space", "define"});
+    for (const char* key : {"name", "sampler", "colour_space"})
+        if (!sj.contains(key) || !sj[key].is_string())
+            fail(file, path + "." + key, "missing (a string)");
+    for (const char* key : {"label", "group", "define"})
+        if (sj.contains(key) && !sj[key].is_string())
+            fail(file, path + "." + key, "expected a string");
+    MaterialTextureSlot slot;
+    slot.name = sj["name"].get<std::string>();
+    if (!isSlotName(slot.name))
+        fail(file, path + ".name", "'" + slot.name.substr(0, 80) + "' is not a slot name (letters, digits and _, not "
+                                   "starting with a digit, at most 64 characters)");
+    slot.sampler = sj["sampler"].get<std::string>();
+    const auto known = std::find(std::begin(kMaterialTextureSamplers), std::end(kMaterialTextureSamplers), slot.sampler);
+    if (known == std::end(kMaterialTextureSamplers))
+        fail(file, path + ".sampler", "'" + slot.sampler.substr(0, 80) + "' is not a material texture sampler (expected " +
+                                      samplerNames() + ")");
+    for (const ShaderSampler& s : kShaderSamplers)
+        if (slot.sampler == s.name)
+            slot.unit = s.unit;
+    const std::string space = sj["colour_space"].get<std::string>();
+    if (space != "srgb" && space != "linear")
+        fail(file, path + ".colour_space", "'" + space.substr(0, 80) + "' is not a colour space (expected srgb or linear)");
+    slot.color_space = space == "srgb" ? TextureColorSpace::Srgb : TextureColorSpace::Linear;
+    slot.label = sj.value("label", slot.name);
+    slot.group = sj.value("group", std::string("Textures"));
+    slot.define = sj.value("define", std::string());
+    if (!slot.define.empty() && std::find(defines.begin(), defines.end(), slot.define) == defines.end())
+        fail(file, path + ".define", "'" + slot.define.substr(0, 80) + "' is not one of the material's defines");
+    return slot;
+}
+
 } // namespace
+
+const MaterialTextureSlot* MaterialDefinition::findTexture(const std::string& slot) const
+{
+    for (const MaterialTextureSlot& t : textures)
+        if (t.name == slot)
+            return &t;
+    return nullptr;
+}
 
 const MaterialParameter* MaterialDefinition::find(const std::string& parameter) const
 {
@@ -165,7 +228,7 @@ MaterialDefinition readDefinition(const std::string& json_path, const json& j)
 {
     if (!j.is_object())
         fail(json_path, "$", "expected an object");
-    requireKeys(json_path, "$", j, {"name", "description", "vertex", "fragment", "defines", "exclusive", "inputs", "define_inputs", "parameters"});
+    requireKeys(json_path, "$", j, {"name", "description", "vertex", "fragment", "defines", "exclusive", "inputs", "define_inputs", "parameters", "textures"});
     MaterialDefinition m;
     m.file = json_path;
     const std::filesystem::path folder = std::filesystem::path(json_path).parent_path();
@@ -261,6 +324,21 @@ MaterialDefinition readDefinition(const std::string& json_path, const json& j)
         checkRange(json_path, path + ".default", p, p.default_value);
         m.parameters.push_back(p);
     }
+    if (j.contains("textures")) {
+        if (!j["textures"].is_array())
+            fail(json_path, "$.textures", "expected an array of texture slots");
+        for (std::size_t k = 0; k < j["textures"].size(); ++k) {
+            const std::string path = "$.textures[" + std::to_string(k) + "]";
+            MaterialTextureSlot slot = readTextureSlot(json_path, path, j["textures"][k], m.defines);
+            for (const MaterialTextureSlot& other : m.textures) {
+                if (other.name == slot.name)
+                    fail(json_path, path + ".name", "duplicate texture slot '" + slot.name + "'");
+                if (other.sampler == slot.sampler) // one texture per unit
+                    fail(json_path, path + ".sampler", "slot '" + other.name + "' already uses " + slot.sampler);
+            }
+            m.textures.push_back(std::move(slot));
+        }
+    }
     return m;
 }
 
@@ -308,6 +386,26 @@ std::map<std::string, ParameterValue> resolveParameters(const MaterialDefinition
         resolved[name] = v;
     }
     return resolved;
+}
+
+std::set<std::string> checkTextureSlots(const MaterialDefinition& material,
+                                        const std::map<std::string, std::string>& textures, const std::string& where)
+{
+    std::set<std::string> defines;
+    for (const auto& [slot, path] : textures) {
+        const MaterialTextureSlot* found = material.findTexture(slot);
+        if (!found) {
+            std::string slots;
+            for (const MaterialTextureSlot& t : material.textures)
+                slots += (slots.empty() ? "" : ", ") + t.name;
+            throw Error(where + "." + slot.substr(0, 80) + ": material '" + material.name + "' (" + material.file +
+                        ") has no texture slot '" + slot.substr(0, 80) + "' (" +
+                        (slots.empty() ? std::string("it has none") : "it has " + slots) + ")");
+        }
+        if (!found->define.empty())
+            defines.insert(found->define);
+    }
+    return defines;
 }
 
 std::set<std::string> materialInputs(const MaterialDefinition& material, const std::set<std::string>& variant)

@@ -28,6 +28,20 @@ struct MaterialParameter {
     std::string group;       // editor panel section
 };
 
+// An image a material samples (materials/<name>.json "textures"): the scene's MaterialComponent
+// names an image file per slot; the scene view binds it on the sampler's unit.
+enum class TextureColorSpace { Srgb, Linear }; // Srgb: colour (decoded to linear by GL); Linear: data (normals)
+
+struct MaterialTextureSlot {
+    std::string name;          // the key of MaterialComponent::textures
+    std::string label;         // for the editor
+    std::string group;         // editor panel section
+    std::string sampler;       // one of kMaterialTextureSamplers (shader_interface.hpp)
+    unsigned unit = 0;         // the sampler's texture unit (from the header, not the JSON)
+    TextureColorSpace color_space = TextureColorSpace::Srgb;
+    std::string define;        // switched on when the slot has an image; empty: none
+};
+
 struct MaterialDefinition {
     std::string name;
     std::string file;                   // the JSON it came from (errors name it)
@@ -36,12 +50,14 @@ struct MaterialDefinition {
     std::vector<std::string> defines;   // optional features (#define) a variant may switch on
     std::vector<std::vector<std::string>> exclusive; // groups of defines of which a variant has at most one
     std::vector<MaterialParameter> parameters;
+    std::vector<MaterialTextureSlot> textures;
     // What the shaders read from the live estimate, so the frame pipeline computes only that
     // (docs/live.md): any of kMaterialInputs, always, and per define when it is switched on.
     std::set<std::string> inputs;
     std::map<std::string, std::set<std::string>> define_inputs;
 
     const MaterialParameter* find(const std::string& parameter) const;
+    const MaterialTextureSlot* findTexture(const std::string& slot) const;
 };
 
 // The input names a definition may declare: direct lights, the ambient SH, a sharp environment
@@ -79,5 +95,11 @@ std::map<std::string, MaterialDefinition> loadMaterialLibrary(const std::string&
 std::map<std::string, ParameterValue> resolveParameters(const MaterialDefinition& material,
                                                         const std::map<std::string, std::vector<double>>& values,
                                                         const std::string& where);
+
+// A scene's textures (slot → image path) checked against the schema: a slot the material does
+// not have throws lumis::Error naming `where`.slot, the material and its slots. The defines the
+// set slots switch on are returned (to be added to the variant the node is drawn with).
+std::set<std::string> checkTextureSlots(const MaterialDefinition& material,
+                                        const std::map<std::string, std::string>& textures, const std::string& where);
 
 } // namespace lumis

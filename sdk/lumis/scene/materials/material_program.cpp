@@ -307,23 +307,37 @@ void applyParameter(osg::StateSet& state, const MaterialParameter& p, const Para
     }
 }
 
+namespace {
+// A 1x1 texture of one texel. Nearest, no mipmaps: llvmpipe sampled a 1x1 texture with a
+// mipmapping filter as a gradient across the surface instead of one value.
+osg::ref_ptr<osg::Texture2D> constantTexture(unsigned char r, unsigned char g, unsigned char b)
+{
+    osg::ref_ptr<osg::Image> image = new osg::Image;
+    image->allocateImage(1, 1, 1, GL_RGB, GL_UNSIGNED_BYTE);
+    image->data()[0] = r;
+    image->data()[1] = g;
+    image->data()[2] = b;
+    osg::ref_ptr<osg::Texture2D> texture = new osg::Texture2D(image);
+    texture->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+    texture->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+    return texture;
+}
+} // namespace
+
 void applyParameters(osg::StateSet& state, const MaterialDefinition& material,
                      const std::map<std::string, ParameterValue>& values)
 {
-    // NORMAL_MAP on a model without a normal texture reads a flat normal, never another unit's
-    // texture; the glTF loader's own binding (on the geometry, below this state) takes precedence.
-    osg::ref_ptr<osg::Image> image = new osg::Image;
-    image->allocateImage(1, 1, 1, GL_RGB, GL_UNSIGNED_BYTE);
-    image->data()[0] = 128;
-    image->data()[1] = 128;
-    image->data()[2] = 255;
-    osg::ref_ptr<osg::Texture2D> flat_normal = new osg::Texture2D(image);
-    // Nearest, no mipmaps: llvmpipe sampled this 1x1 texture with a mipmapping filter as a
-    // gradient across the surface instead of one value.
-    flat_normal->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
-    flat_normal->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
-    state.setTextureAttributeAndModes(kNormalMapTextureUnit, flat_normal.get());
+    // NORMAL_MAP / BASE_COLOR_MAP on a model without that texture read a flat normal / white,
+    // never another unit's texture. The glTF loader's own binding (on the geometry, below this
+    // state) takes precedence; PROTECTED stops a parent node's texture slot (bound with
+    // OVERRIDE) here, as a node's own material stops its parent's parameters.
+    constexpr unsigned kDefaultMode = osg::StateAttribute::ON | osg::StateAttribute::PROTECTED;
+    const osg::ref_ptr<osg::Texture2D> flat_normal = constantTexture(128, 128, 255);
+    const osg::ref_ptr<osg::Texture2D> white = constantTexture(255, 255, 255);
+    state.setTextureAttributeAndModes(kNormalMapTextureUnit, flat_normal.get(), kDefaultMode);
     state.getOrCreateUniform(kNormalMapSampler, osg::Uniform::SAMPLER_2D)->set(static_cast<int>(kNormalMapTextureUnit));
+    state.setTextureAttributeAndModes(kBaseColorTextureUnit, white.get(), kDefaultMode);
+    state.getOrCreateUniform(kBaseColorSampler, osg::Uniform::SAMPLER_2D)->set(static_cast<int>(kBaseColorTextureUnit));
     for (const MaterialParameter& p : material.parameters) {
         const auto it = values.find(p.name);
         const glm::dvec4 v = it != values.end() ? it->second.value : p.default_value.value;

@@ -54,8 +54,10 @@ osg::ref_ptr<osg::Program> buildProgram(const MaterialDefinition& material, cons
 // context (HeadlessGlContext or a window).
 void checkProgramCompiles(const MaterialDefinition& material, const std::set<std::string>& defines);
 
-// Sets the uniform u_<name> of every parameter on `state`, and kNormalMapSampler with a flat
-// normal texture on kNormalMapTextureUnit (a glTF normal map below `state` replaces it).
+// Sets the uniform u_<name> of every parameter on `state`, kNormalMapSampler with a flat normal
+// texture on kNormalMapTextureUnit and kBaseColorSampler with a white one on
+// kBaseColorTextureUnit (a glTF model's own textures below `state` replace them; a parent's
+// texture slot does not reach past them).
 // One parameter's uniform (u_<name>, of its type), as applyParameters sets it: a view updates a
 // single edited parameter with it.
 void applyParameter(osg::StateSet& state, const MaterialParameter& parameter, const ParameterValue& value);

@@ -25,7 +25,7 @@ inline constexpr unsigned kEnvironmentTextureUnit = 4;       // environment cube
 inline constexpr unsigned kLocalSampleTextureUnit = 5;       // the object's local sample (IBL_LOCAL)
 inline constexpr unsigned kVideoBackgroundTextureUnit = 0;   // the camera frame (VideoBackground's own program)
 
-inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader
+inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader; applyParameters (white)
 inline constexpr const char* kShadowMapSampler = "shadowTexture0";                  // makeShadowedScene
 inline constexpr const char* kNormalMapSampler = "u_normal_map";                    // glTF loader; applyParameters (flat)
 inline constexpr const char* kMetallicRoughnessSampler = "u_metallic_roughness_map"; // glTF loader
@@ -88,6 +88,11 @@ inline constexpr ShaderSampler kShaderSamplers[] = {
     {kLocalSampleSampler, kLocalSampleTextureUnit, "sampler2D"},
     {kVideoSampler, kVideoBackgroundTextureUnit, "sampler2D"},
 };
+
+// The samplers a material's texture slot may name (materials/*.json "textures"): the surface
+// maps. The others belong to the SDK (shadow, environment, local sample, video).
+inline constexpr const char* kMaterialTextureSamplers[] = {kBaseColorSampler, kNormalMapSampler,
+                                                           kMetallicRoughnessSampler};
 
 // array_size: the glsl_name of the kShaderConstants entry a shader must size the array by, or
 // nullptr for a single value.

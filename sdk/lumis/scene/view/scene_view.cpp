@@ -4,6 +4,7 @@
 
 #include <lumis/core/error.hpp>
 #include <lumis/scene/document/detail/document_checks.hpp>
+#include <lumis/scene/materials/detail/material_textures.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/horizontal_plane.hpp>
 #include <lumis/scene/nodes/shadowed_scene.hpp>
@@ -242,8 +243,10 @@ void SceneView::Impl::rebuildState(const Node& n, ViewNode& view)
     if (n.material) {
         if (const MaterialDefinition* m = definition(n.material->name, describe(n) + " material")) {
             try {
+                checkTextureSlots(*m, n.material->textures, describe(n) + " material.textures");
                 osg::ref_ptr<osg::StateSet> built = new osg::StateSet;
-                built->setAttributeAndModes(programs.get(*m, drawnVariant(*m, n.material->variant), stats.programs_built));
+                built->setAttributeAndModes(
+                    programs.get(*m, drawnVariant(*m, n.material->variant, n.material->textures), stats.programs_built));
                 applyParameters(*built, *m, resolveParameters(*m, n.material->parameters, describe(n) + " material.parameters"));
                 stats.uniforms_set += static_cast<int>(m->parameters.size());
                 state = built;
@@ -251,6 +254,8 @@ void SceneView::Impl::rebuildState(const Node& n, ViewNode& view)
             } catch (const Error& e) {
                 problem(describe(n) + " material: " + e.what());
             }
+            if (state)
+                applyTextures(n, *m, *state);
         }
     }
     if (view.probe) {
@@ -262,12 +267,33 @@ void SceneView::Impl::rebuildState(const Node& n, ViewNode& view)
     dirty = true;
 }
 
+// The images of the node's texture slots on its state, over its model's own. A file that cannot
+// be read is a problem naming the node, the slot and the file; the slot keeps its default (flat
+// normal, white) and the rest of the material is drawn.
+void SceneView::Impl::applyTextures(const Node& n, const MaterialDefinition& m, osg::StateSet& state)
+{
+    for (const auto& [slot, path] : n.material->textures) {
+        const MaterialTextureSlot* found = m.findTexture(slot);
+        if (!found)
+            continue; // checkTextureSlots said so
+        try {
+            const osg::ref_ptr<osg::Texture2D> texture =
+                slot_textures.get(doc.resolvePath(path), found->color_space, textures_loaded);
+            material_detail::applySlotTexture(state, *found, texture.get());
+        } catch (const Error& e) {
+            problem(describe(n) + " material.textures." + slot + ": " + e.what());
+        }
+    }
+}
+
 // A material change: the same material with another variant swaps the program; other
-// parameters write their uniforms; another material (or none) rebuilds the state.
+// parameters write their uniforms; another material (or none), or other textures, rebuild the
+// state (a texture's slot may switch a define, and a cleared slot falls back to the default).
 void SceneView::Impl::setMaterial(const Node& n, ViewNode& view)
 {
     osg::StateSet* state = view.transform->getStateSet();
-    if (!n.material || !view.material || !state || n.material->name != view.material->name) {
+    if (!n.material || !view.material || !state || n.material->name != view.material->name ||
+        n.material->textures != view.material->textures) {
         rebuildState(n, view);
         return;
     }
@@ -276,7 +302,8 @@ void SceneView::Impl::setMaterial(const Node& n, ViewNode& view)
         return;
     try {
         if (n.material->variant != view.material->variant) {
-            state->setAttributeAndModes(programs.get(*m, drawnVariant(*m, n.material->variant), stats.programs_built));
+            state->setAttributeAndModes(
+                programs.get(*m, drawnVariant(*m, n.material->variant, n.material->textures), stats.programs_built));
             view.material->variant = n.material->variant;
         }
     } catch (const Error& e) {

@@ -55,11 +55,12 @@ void SceneView::Impl::refresh()
         here.material = n.material ? &*n.material : (up != inherited.end() ? up->second.material : nullptr);
         const auto view = nodes.find(n.id);
         if (here.visible && view != nodes.end() && view->second.model) {
-            const MaterialComponent fallback{"lambert", {}, {}};
+            const MaterialComponent fallback{"lambert", {}, {}, {}};
             const MaterialComponent& used = here.material ? *here.material : fallback;
             const auto m = doc.materials().find(used.name);
             if (m != doc.materials().end()) {
-                const std::set<std::string> inputs = materialInputs(m->second, view_detail::drawnVariant(m->second, used.variant));
+                const std::set<std::string> inputs =
+                    materialInputs(m->second, view_detail::drawnVariant(m->second, used.variant, used.textures));
                 addInputs(d, inputs);
                 osg::BoundingBox b; // the model's box in the world: its corners moved
                 for (unsigned corner = 0; corner < 8 && view->second.model_box.valid(); ++corner)

@@ -2,6 +2,7 @@
 // The scene view's state, shared by its two halves: scene_view.cpp (the graph and its
 // incremental updates) and scene_view_derived.cpp (what is computed from the whole document on
 // demand: the pipeline's demand, local probes, virtual lights).
+#include <lumis/scene/materials/detail/material_textures.hpp>
 #include <lumis/scene/nodes/local_probe.hpp>
 #include <lumis/scene/view/detail/view_assets.hpp>
 #include <lumis/scene/view/scene_view.hpp>
@@ -32,6 +33,8 @@ struct SceneView::Impl {
     std::string library_folder; // the programs were built from this folder's definitions
     view_detail::ModelCache models;
     view_detail::ProgramCache programs;
+    material_detail::SlotTextureCache slot_textures; // texture slots' images, by file
+    int textures_loaded = 0;                         // image files read for texture slots
     std::unordered_map<NodeId, ViewNode> nodes;
     SceneViewStats stats;
     std::vector<std::string> problems;
@@ -49,6 +52,7 @@ struct SceneView::Impl {
     void setMaterial(const Node& node, ViewNode& view);
     void setParameter(const Node& node, ViewNode& view, const std::string& key);
     void rebuildState(const Node& node, ViewNode& view);
+    void applyTextures(const Node& node, const MaterialDefinition& material, osg::StateSet& state);
     void applySettings(bool force);
     void rebuildRootState();
     osg::Group* groupOf(NodeId parent) const;

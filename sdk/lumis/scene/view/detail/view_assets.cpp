@@ -18,9 +18,13 @@ osg::Matrixd localMatrix(const Transform& t)
            osg::Matrixd::translate(t.position.x, t.position.y, t.position.z);
 }
 
-std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant)
+std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant,
+                                   const std::map<std::string, std::string>& textures)
 {
     std::set<std::string> defines(variant.begin(), variant.end());
+    for (const auto& [slot, path] : textures)
+        if (const MaterialTextureSlot* found = material.findTexture(slot); found && !found->define.empty())
+            defines.insert(found->define);
     if (std::find(material.defines.begin(), material.defines.end(), "SHADOWS") != material.defines.end())
         defines.insert("SHADOWS");
     return defines;

@@ -22,8 +22,10 @@ namespace lumis::view_detail {
 osg::Matrixd localMatrix(const Transform& transform);
 
 // The defines a node's program is built with: the document's variant, plus SHADOWS when the
-// material has it (every drawn object receives the rig's shadow).
-std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant);
+// material has it (every drawn object receives the rig's shadow), plus the define of each
+// texture slot `textures` sets (slots the material lacks are checked elsewhere).
+std::set<std::string> drawnVariant(const MaterialDefinition& material, const std::vector<std::string>& variant,
+                                   const std::map<std::string, std::string>& textures = {});
 
 // Writes the uniform of one parameter (u_<name>) on `state`.
 
