@@ -37,7 +37,8 @@ ArRenderResult renderArScene(const SceneDocument& document, int width = 0, int h
 ArRenderResult renderArScene(const ArScene& scene, int width = 0, int height = 0);
 
 // A document's estimate settings on pipeline options: detection at its working width and cube
-// faces of its size (0 keeps the options' own); filter_lights off turns the light filter off.
+// faces of its size (0 keeps the options' own), the detector's detection_ratio and
+// min_power_fraction when set, the user's light pins; filter_lights off turns the light filter off.
 void applyEstimateSettings(const EstimateSettings& settings, FramePipelineOptions& options);
 
 } // namespace lumis
