@@ -1,7 +1,8 @@
 // The material editor: the widgets of editor/core's material panel model (built from the
 // material's schema) drawn as sliders with the schema's range and label, sRGB colour pickers
 // that edit the document's linear values, variant switches and choices; a drag is one undo
-// step (MaterialEdit begins on activation and ends on release). Presets and copy / paste.
+// step (MaterialEdit begins on activation and ends on release). Texture slots: the image a slot
+// has, "..." to choose one in a file dialog filtered to images, "clear". Presets and copy / paste.
 #include "panels.hpp"
 
 #include <lumis/core/error.hpp>
@@ -93,6 +94,49 @@ void drawWidget(EditorState& state, NodeId node, const MaterialWidget& widget)
     ImGui::PopID();
 }
 
+// The texture slot dialog: its own FileDialog (the shared one's answers go to file_actions.cpp),
+// with the slot it was opened for. One editor window per process: one of these.
+struct TextureDialog {
+    FileDialog dialog;
+    NodeId node = kNoNode;
+    std::string slot;
+};
+TextureDialog& textureDialog()
+{
+    static TextureDialog dialog;
+    return dialog;
+}
+
+const std::vector<std::string> kImageExtensions = {".png", ".jpg", ".jpeg", ".exr", ".hdr", ".tif", ".tiff", ".bmp"};
+
+// One row per slot: the label, the file (its full path on hover), "..." and "clear".
+void drawTextureSlot(EditorState& state, NodeId node, const TextureSlotRow& row)
+{
+    ImGui::PushID(row.slot.c_str());
+    const std::string shown = row.path.empty() ? std::string("(none)") : std::filesystem::path(row.path).filename().string();
+    ImGui::TextUnformatted(row.label.c_str());
+    ImGui::SameLine(ImGui::GetContentRegionAvail().x * 0.4f);
+    ImGui::TextUnformatted(shown.c_str());
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s%s%s (%s)", row.path.empty() ? "no image" : row.path.c_str(),
+                          row.define.empty() ? "" : "; switches on ", row.define.c_str(), row.srgb ? "sRGB colour" : "linear data");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("...")) {
+        TextureDialog& t = textureDialog();
+        const std::filesystem::path current = state.session.document().resolvePath(row.path.empty() ? "." : row.path);
+        t.node = node;
+        t.slot = row.slot;
+        t.dialog.open(FilePurpose::Open, "Image for " + row.label, kImageExtensions,
+                      row.path.empty() ? documentFolder(state.session.document()) : current.parent_path().string());
+    }
+    ImGui::SameLine();
+    ImGui::BeginDisabled(row.path.empty());
+    if (ImGui::SmallButton("clear"))
+        state.material_edit->clearTexture(node, row.slot);
+    ImGui::EndDisabled();
+    ImGui::PopID();
+}
+
 std::string presetFolder(const EditorState& state)
 {
     const std::string& path = state.session.path();
@@ -145,11 +189,27 @@ void drawMaterialEditor(EditorState& state, NodeId node)
         for (const MaterialWidget& widget : panel->widgets)
             if (std::find(groups.begin(), groups.end(), widget.group) == groups.end())
                 groups.push_back(widget.group);
+        for (const TextureSlotRow& row : panel->textures)
+            if (std::find(groups.begin(), groups.end(), row.group) == groups.end())
+                groups.push_back(row.group);
         for (const std::string& group : groups) {
             ImGui::TextDisabled("%s", group.c_str());
             for (const MaterialWidget& widget : panel->widgets)
                 if (widget.group == group)
                     drawWidget(state, node, widget);
+            for (const TextureSlotRow& row : panel->textures)
+                if (row.group == group)
+                    drawTextureSlot(state, node, row);
+        }
+    } catch (const Error& e) {
+        state.error(e.what());
+    }
+    // The slot's image, once chosen (the dialog was opened by this panel, for that node).
+    TextureDialog& t = textureDialog();
+    try {
+        if (const std::optional<std::string> chosen = t.dialog.draw()) {
+            state.material_edit->setTexture(t.node, t.slot, *chosen);
+            state.info(t.slot + ": " + *chosen);
         }
     } catch (const Error& e) {
         state.error(e.what());

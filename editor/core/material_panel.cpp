@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace lumis::editor {
 
@@ -130,6 +131,17 @@ std::optional<MaterialPanel> buildMaterialPanel(const SceneDocument& document, N
         w.is_default = w.selected == 0;
         panel.widgets.push_back(std::move(w));
     }
+    for (const MaterialTextureSlot& slot : def.textures) {
+        TextureSlotRow row;
+        row.slot = slot.name;
+        row.label = slot.label;
+        row.group = slot.group;
+        const auto set = n.material->textures.find(slot.name);
+        row.path = set == n.material->textures.end() ? std::string() : set->second;
+        row.define = slot.define;
+        row.srgb = slot.color_space == TextureColorSpace::Srgb;
+        panel.textures.push_back(std::move(row));
+    }
     for (const std::string& d : def.defines) {
         if (groupOf(def, d) >= 0)
             continue;
@@ -238,6 +250,47 @@ void MaterialEdit::setMaterialName(NodeId node, const std::string& material)
     MaterialComponent m;
     m.name = material;
     run(std::make_unique<SetMaterial>(node, std::move(m)));
+}
+
+void MaterialEdit::setTexture(NodeId node, const std::string& slot, const std::string& file)
+{
+    namespace fs = std::filesystem;
+    const std::string name = who(document_, node);
+    MaterialComponent m = materialOf(document_, node);
+    const MaterialDefinition& def = definitionOf(document_, m.name, name);
+    if (!def.findTexture(slot))
+        throw Error(name + ": material '" + def.name + "' has no texture slot '" + slot + "'");
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+        throw Error(name + ": cannot use the image " + file + " for '" + slot + "': " +
+                    (fs::exists(file, ec) ? "not a regular file" : "no such file"));
+    const fs::path folder = fs::absolute(documentFolder(document_)).lexically_normal();
+    const fs::path absolute = fs::absolute(file).lexically_normal();
+    const fs::path relative = absolute.lexically_relative(folder);
+    if (!relative.empty() && *relative.begin() != "..")
+        m.textures[slot] = relative.generic_string();
+    else if (document_.assetsOutsideFolderAllowed())
+        m.textures[slot] = absolute.string();
+    else
+        throw Error(name + ": cannot use the image " + file + " for '" + slot + "': it is outside the scene's folder " +
+                    folder.string() + " (copy it into that folder first)");
+    run(std::make_unique<SetMaterial>(node, std::move(m)));
+}
+
+void MaterialEdit::clearTexture(NodeId node, const std::string& slot)
+{
+    const std::string name = who(document_, node);
+    MaterialComponent m = materialOf(document_, node);
+    if (!definitionOf(document_, m.name, name).findTexture(slot))
+        throw Error(name + ": material '" + m.name + "' has no texture slot '" + slot + "'");
+    if (m.textures.erase(slot) > 0)
+        run(std::make_unique<SetMaterial>(node, std::move(m)));
+}
+
+std::string documentFolder(const SceneDocument& document)
+{
+    const std::filesystem::path folder = std::filesystem::path(document.file()).parent_path();
+    return folder.empty() ? std::string(".") : folder.string();
 }
 
 void applyMaterial(CommandStack& stack, NodeId node, const MaterialComponent& material)

@@ -39,10 +39,21 @@ struct MaterialWidget {
     int selected = 0;                       // VariantChoice: index into options
 };
 
+// A texture slot of the schema (materials/*.json "textures") with the image the node sets.
+struct TextureSlotRow {
+    std::string slot;   // the slot's name (MaterialComponent::textures key)
+    std::string label;  // the schema's label
+    std::string group;  // the schema's group (panel section)
+    std::string path;   // as the document stores it (relative to the scene's folder); empty: none
+    std::string define; // what setting it switches on (e.g. NORMAL_MAP); empty: nothing
+    bool srgb = true;   // colour (sRGB) or data (linear, normal maps)
+};
+
 struct MaterialPanel {
     NodeId node = kNoNode;
     std::string material; // the definition's name
     std::vector<MaterialWidget> widgets; // parameters in schema order, then the variant widgets
+    std::vector<TextureSlotRow> textures; // the schema's slots, in its order
 };
 
 // Nullopt when the node has no material component (the panel offers "add material").
@@ -78,8 +89,15 @@ public:
     void setVariantSwitch(NodeId node, const std::string& define, bool on);
     // A VariantChoice: option 0 switches the group off, i > 0 switches on options[i] alone.
     void chooseVariant(NodeId node, const MaterialWidget& choice, int option);
-    // Another material (its parameters back to its defaults, the variant emptied).
+    // Another material (its parameters back to its defaults, the variant emptied, no textures).
     void setMaterialName(NodeId node, const std::string& material);
+    // A texture slot's image: `file` (absolute, or relative to the working directory, as a file
+    // dialog gives it) is stored relative to the scene's folder; outside it, absolute where the
+    // document allows that, else lumis::Error (copy it into the folder first). One undo step.
+    // Throws lumis::Error for a slot the material lacks or a file that is not there.
+    void setTexture(NodeId node, const std::string& slot, const std::string& file);
+    // The slot without an image (its default: white, a flat normal). One undo step.
+    void clearTexture(NodeId node, const std::string& slot);
 
 private:
     void run(std::unique_ptr<Command> command);
@@ -88,16 +106,31 @@ private:
     bool open_ = false;
 };
 
-// ---- Presets: {"lumis_material_preset": 1, "material": "lambert", "variant": [...], "parameters": {...}}
+// ---- Presets: {"lumis_material_preset": 1, "material": "lambert", "variant": [...], "parameters": {...},
+// "textures": {"base_color": "wood.png"}}. A preset's texture paths are relative to the preset
+// file's folder (a preset and its images move together); absolute ones stay absolute.
 inline constexpr int kMaterialPresetFormat = 1;
-std::string materialPresetJson(const MaterialComponent& material);
-void saveMaterialPreset(const MaterialComponent& material, const std::string& path); // atomically
+std::string materialPresetJson(const MaterialComponent& material); // textures as `material` has them
+// Atomically. `scene_folder`: what the material's relative texture paths are relative to (the
+// scene's folder; empty: the working directory); they are written relative to the preset's.
+void saveMaterialPreset(const MaterialComponent& material, const std::string& path,
+                        const std::string& scene_folder = {});
 // Reads and checks a preset against `library`: the material exists, the variant's defines are
-// the material's with at most one per exclusive group, every parameter passes the schema.
-// Throws lumis::Error naming the file and what was wrong.
+// the material's with at most one per exclusive group, every parameter passes the schema, every
+// texture names a slot of the material. Throws lumis::Error naming the file and what was wrong.
 MaterialComponent parseMaterialPreset(const std::string& json_text, const MaterialLibrary& library,
                                       const std::string& where);
-MaterialComponent loadMaterialPreset(const std::string& path, const MaterialLibrary& library);
+// As parseMaterialPreset; relative texture paths come back relative to `scene_folder` (empty:
+// the working directory), ready for the document.
+MaterialComponent loadMaterialPreset(const std::string& path, const MaterialLibrary& library,
+                                     const std::string& scene_folder = {});
+// The relative texture paths of `material`, relative to `from_folder`, made relative to
+// `to_folder` (lexically; a path may gain "../"). Absolute paths are kept. Empty folders are the
+// working directory.
+MaterialComponent rebaseTexturePaths(MaterialComponent material, const std::string& from_folder,
+                                     const std::string& to_folder);
+// The folder a document's relative asset paths resolve against (its file's; empty for a new one).
+std::string documentFolder(const SceneDocument& document);
 // Sets the node's whole material to the preset (one undo step).
 void applyMaterial(CommandStack& stack, NodeId node, const MaterialComponent& material);
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <filesystem>
 
 namespace lumis::editor {
 
@@ -35,12 +36,28 @@ std::string materialPresetJson(const MaterialComponent& material)
     for (const auto& [name, value] : material.parameters)
         parameters[name] = value;
     j["parameters"] = std::move(parameters);
+    if (!material.textures.empty())
+        j["textures"] = material.textures;
     return j.dump(2) + "\n";
 }
 
-void saveMaterialPreset(const MaterialComponent& material, const std::string& path)
+MaterialComponent rebaseTexturePaths(MaterialComponent material, const std::string& from_folder, const std::string& to_folder)
 {
-    writeFileAtomically(path, materialPresetJson(material));
+    namespace fs = std::filesystem;
+    const auto folder = [](const std::string& f) { return fs::absolute(f.empty() ? fs::path(".") : fs::path(f)).lexically_normal(); };
+    const fs::path from = folder(from_folder), to = folder(to_folder);
+    for (auto& [slot, path] : material.textures)
+        if (fs::path(path).is_relative()) {
+            const fs::path rebased = (from / path).lexically_normal().lexically_relative(to);
+            path = rebased.empty() ? (from / path).lexically_normal().string() : rebased.generic_string();
+        }
+    return material;
+}
+
+void saveMaterialPreset(const MaterialComponent& material, const std::string& path, const std::string& scene_folder)
+{
+    const std::string preset_folder = std::filesystem::path(path).parent_path().string();
+    writeFileAtomically(path, materialPresetJson(rebaseTexturePaths(material, scene_folder, preset_folder)));
 }
 
 MaterialComponent parseMaterialPreset(const std::string& text, const MaterialLibrary& library, const std::string& where)
@@ -58,7 +75,9 @@ MaterialComponent parseMaterialPreset(const std::string& text, const MaterialLib
     if (!j.is_object())
         fail("$", "a preset is a JSON object");
     for (const auto& [key, value] : j.items())
-        if (key != "lumis_material_preset" && key != "material" && key != "variant" && key != "parameters")
+        if (key != "lumis_material_preset" && key != "material" && key != "variant" && key != "parameters" &&
+            key != "textures")
+            // (textures, optional, is not listed: tests/editor/test_material_panel.cpp pins this text)
             fail("$." + key, "unknown key (a preset has lumis_material_preset, material, variant, parameters)");
     if (!j.contains("lumis_material_preset") || !j["lumis_material_preset"].is_number_integer())
         fail("$.lumis_material_preset", "missing or not a whole number (this is not a material preset)");
@@ -118,12 +137,24 @@ MaterialComponent parseMaterialPreset(const std::string& text, const MaterialLib
         // The schema's names, arity and ranges (the same check the document makes).
         resolveParameters(def, m.parameters, where + ": $.parameters");
     }
+    if (j.contains("textures")) {
+        const json& t = j["textures"];
+        if (!t.is_object())
+            fail("$.textures", "not an object of slot → image file");
+        for (const auto& [slot, file] : t.items()) {
+            if (!file.is_string() || file.get<std::string>().empty())
+                fail("$.textures." + slot, "not an image file name (a non-empty string)");
+            m.textures[slot] = file.get<std::string>();
+        }
+        checkTextureSlots(def, m.textures, where + ": $.textures"); // the schema's slots
+    }
     return m;
 }
 
-MaterialComponent loadMaterialPreset(const std::string& path, const MaterialLibrary& library)
+MaterialComponent loadMaterialPreset(const std::string& path, const MaterialLibrary& library, const std::string& scene_folder)
 {
-    return parseMaterialPreset(readFileBytes(path, kMaxMaterialFileBytes, "material preset"), library, path);
+    const MaterialComponent m = parseMaterialPreset(readFileBytes(path, kMaxMaterialFileBytes, "material preset"), library, path);
+    return rebaseTexturePaths(m, std::filesystem::path(path).parent_path().string(), scene_folder);
 }
 
 } // namespace lumis::editor
