@@ -95,14 +95,49 @@ void runBehaviours(EditorState& state, double dt, unsigned& estimate_version)
     state.timing.behaviours_ms = 0;
     if (!state.behaviours || (!state.playing && !state.step_requested))
         return;
-    const StillEstimate& estimate = state.viewport->estimate();
+    const SourceEstimate& estimate = state.viewport->estimate();
     if (estimate.version() != estimate_version) {
         state.behaviours->setEstimate(estimate.estimate());
         estimate_version = estimate.version();
     }
     state.behaviours->update(dt);
     state.timing.behaviours_ms = state.behaviours->lastStats().total_ms;
-    state.step_requested = false;
+}
+
+// What the editor last saw of the viewport's sources, to log each new problem once and to
+// upload the 360° view again when it changed.
+struct SourceWatch {
+    const ViewportRenderer* viewport = nullptr;
+    unsigned problems = 0, panorama = 0;
+};
+
+// The scene's recordings and cameras play with the behaviours (Play / Pause / Step, Space): one
+// clock for everything that moves, so a stepped frame of a script sees the stepped frame of
+// the room.
+void playSources(EditorState& state, double dt)
+{
+    if (state.viewport)
+        state.viewport->advanceSources(state.playing, state.step_requested, dt);
+}
+
+// Before the panels: a new 360° preview replaces the light panel's texture (the panel uploads
+// it when the texture is empty), a new problem of the sources goes to the log.
+void watchSources(EditorState& state, SourceWatch& watch)
+{
+    if (!state.viewport)
+        return;
+    const SourceEstimate& estimate = state.viewport->estimate();
+    if (watch.viewport != state.viewport.get())
+        watch = {state.viewport.get(), ~0u, estimate.panoramaVersion()};
+    if (estimate.panoramaVersion() != watch.panorama) {
+        watch.panorama = estimate.panoramaVersion();
+        state.panorama_texture.clear();
+    }
+    if (estimate.problemVersion() != watch.problems) {
+        watch.problems = estimate.problemVersion();
+        if (!estimate.error().empty())
+            state.log.push_back({LogLine::Level::Warning, "sources: " + estimate.error()});
+    }
 }
 
 } // namespace
@@ -140,6 +175,7 @@ int runEditor(const EditorOptions& options)
         player.emplace(steps, options.screenshot_dir);
     FrameStats stats;
     unsigned behaviour_estimate = ~0u;
+    SourceWatch source_watch;
     long long frames = 0;
     auto last = Clock::now();
     while (!state.quit) {
@@ -150,6 +186,11 @@ int runEditor(const EditorOptions& options)
             player->beforeFrame(state);
         window.beginFrame(kTestFrameSeconds);
         syncViews(state);
+        watchSources(state, source_watch);
+        // A picture replaced within a moment — a drag of a handle, the camera or a slider
+        // (ImGui's active item, from the last frame), or a playing scene — is drawn cheaper.
+        if (state.viewport)
+            state.viewport->setInteractive(ImGui::IsAnyItemActive() || state.playing);
 
         handleShortcuts(state);
         const ImGuiIO& io = ImGui::GetIO();
@@ -164,7 +205,9 @@ int runEditor(const EditorOptions& options)
         drawTimingPanel(state, layout);
         drawHelpWindow(state);
         drawDialogs(state);
+        playSources(state, dt);
         runBehaviours(state, dt, behaviour_estimate);
+        state.step_requested = false;
         if (!test_mode)
             state.session.autosaveIfDue(SessionClock::now());
         window.setTitle("lumis-editor - " + state.session.title());

@@ -79,7 +79,7 @@ PreviewRenderer::~PreviewRenderer()
     scene_.reset();
 }
 
-bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, const StillEstimate& estimate)
+bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate)
 {
     const MaterialComponent wanted = material.value_or(MaterialComponent{});
     const bool material_changed = !shown_ || *shown_ != wanted;

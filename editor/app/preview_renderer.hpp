@@ -1,9 +1,9 @@
 #pragma once
 // The material preview: a shader ball (data/models/sphere.glb) in the selected node's material,
-// lit by the same still estimate as the viewport (lights, ambient SH, the environment cube when
+// lit by the same estimate as the viewport (lights, ambient SH, the environment cube when
 // the material reads it), drawn by a LiveArScene of its own over a one-node document. The
 // material is copied into that document when it changes, so a slider drag redraws the ball.
-#include "still_estimate.hpp"
+#include <editor/core/source_estimate.hpp>
 
 #include <lumis/scene/document/scene_document.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
@@ -29,7 +29,7 @@ public:
     // Draws `material` (nullopt: the default lambert) when it or the estimate changed since the
     // last picture. Returns true when image() is new. A material the library refuses leaves the
     // last picture and sets error().
-    bool update(const std::optional<MaterialComponent>& material, const StillEstimate& estimate);
+    bool update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate);
     const cv::Mat& image() const { return image_; } // CV_8UC3 sRGB RGB
     double lastRenderMs() const { return last_render_ms_; }
     const std::string& error() const { return error_; }

@@ -41,7 +41,6 @@ ViewportRenderer::ViewportRenderer(SceneDocument& document, GLFWwindow* window) 
         scene_ = std::make_unique<LiveArScene>(document, has_camera ? 0 : kDefaultWidth, has_camera ? 0 : kDefaultHeight);
     }
     free_ = !has_camera;
-    grey_frame_ = cv::Mat(scene_->height(), scene_->width(), CV_32FC3, cv::Scalar(0.18, 0.18, 0.18));
     estimate_.load(document_);
     // Every change of the document may change the picture.
     subscription_ = document_.subscribe([this](const Change& change) {
@@ -91,6 +90,24 @@ void ViewportRenderer::reloadEstimate()
     dirty_ = true;
 }
 
+void ViewportRenderer::setInteractive(bool interactive)
+{
+    if (interactive_ == interactive)
+        return;
+    interactive_ = interactive;
+    if (!interactive_ && reduced_)
+        dirty_ = true; // the drag ended: the full picture
+}
+
+bool ViewportRenderer::advanceSources(bool playing, bool step, double dt_s)
+{
+    // A new 360° frame is estimated and shown by renderIfNeeded (update()).
+    const bool camera_frame = estimate_.advance(playing, step, dt_s);
+    if (camera_frame && !free_)
+        dirty_ = true; // the free camera does not show the camera frame
+    return camera_frame;
+}
+
 bool ViewportRenderer::renderIfNeeded(bool force)
 {
     // The materials may read more than the last estimate gave (a material switched to one that
@@ -109,14 +126,15 @@ bool ViewportRenderer::renderIfNeeded(bool force)
     if (!dirty_ && !force && !image_.empty())
         return false;
     const auto start = std::chrono::steady_clock::now();
-    ArFrame frame;
+    const LiveArScene::RenderQuality quality =
+        interactive_ ? LiveArScene::RenderQuality::Interactive : LiveArScene::RenderQuality::Full;
     {
         OffscreenScope scope(window_);
-        frame = scene_->render(free_ ? grey_frame_ : estimate_.cameraFrame());
+        // The free camera has no camera frame to composite over: it shows the modelled real
+        // scene (the catcher floor lit by the estimate) with the virtual objects, one pass.
+        image_ = linearToSrgb8(free_ ? scene_->renderModel(quality) : scene_->render(estimate_.cameraFrame(), quality).composite);
     }
-    // The free camera has no camera frame to composite over: it shows the modelled real scene
-    // (the catcher floor lit by the estimate) with the virtual objects, as rendered.
-    image_ = linearToSrgb8(free_ ? frame.with_virtual : frame.composite);
+    reduced_ = interactive_;
     last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ++renders_;
     dirty_ = false;

@@ -1,11 +1,13 @@
 #pragma once
 // The viewport's picture: the AR composite of the session's document — the AR camera frame
-// behind the virtual objects lit by the still estimate of the scene's 360° source — drawn by
-// the SDK's LiveArScene (following the document's commands) into its own offscreen context and
-// handed to the window as an sRGB image. It renders only when something changed (a command, the
-// camera, the estimate), so an idle editor costs no render.
-#include "still_estimate.hpp"
-
+// behind the virtual objects lit by the estimate of the scene's 360° source (SourceEstimate:
+// stills, recordings, cameras) — drawn by the SDK's LiveArScene (following the document's
+// commands) into its own offscreen context and handed to the window as an sRGB image. It
+// renders only when something changed (a command, the camera, the estimate, a new frame of a
+// playing source), so an idle editor costs no render. While the user drags (setInteractive) it
+// draws a cheaper picture (LiveArScene::RenderQuality::Interactive), and the full one when the
+// drag ends.
+#include <editor/core/source_estimate.hpp>
 #include <editor/core/view_camera.hpp>
 
 #include <lumis/core/spatial/pinhole_camera.hpp>
@@ -42,33 +44,48 @@ public:
     bool freeCamera() const { return free_; }
     const PinholeCamera& camera() const; // the one drawn with, at the render size
 
+    // While on (the user drags a handle, the camera or a slider), pictures are drawn at the
+    // interactive quality; turning it off redraws a picture drawn so at full quality.
+    void setInteractive(bool interactive);
+    bool interactive() const { return interactive_; }
+
     // Renders when a command, the camera or the estimate changed since the last picture (or
     // `force`). Returns true when image() is new.
     bool renderIfNeeded(bool force = false);
     const cv::Mat& image() const { return image_; } // CV_8UC3 sRGB RGB, width() × height()
     int width() const;
     int height() const;
-    double lastRenderMs() const { return last_render_ms_; } // the three passes and the composite
+    double lastRenderMs() const { return last_render_ms_; } // the passes and the composite
+    bool lastRenderReduced() const { return reduced_; }     // drawn at the interactive quality
     double lastEstimateMs() const { return estimate_.lastRunMs(); }
     int renders() const { return renders_; }
 
+    // One editor frame of the scene's sources (SourceEstimate::advance): a playing recording or
+    // camera moves on while `playing`, or by one frame on `step`. Returns true when a new
+    // AR frame came (a new 360° frame is estimated and shown by the next renderIfNeeded).
+    bool advanceSources(bool playing, bool step, double dt_s);
     // The settings named other files (frame, panorama): read them and estimate again.
     void reloadEstimate();
-    const StillEstimate& estimate() const { return estimate_; }
+    const SourceEstimate& estimate() const { return estimate_; }
     LiveArScene& scene() { return *scene_; }
 
 private:
     SceneDocument& document_;
     GLFWwindow* window_;
-    StillEstimate estimate_;
+    SourceEstimate estimate_;
     std::unique_ptr<LiveArScene> scene_;
-    cv::Mat grey_frame_, image_;
+    cv::Mat image_;
     bool free_ = false;
     bool dirty_ = true;
     bool estimate_reload_ = false;
+    bool interactive_ = false, reduced_ = false;
     int subscription_ = 0;
     double last_render_ms_ = 0;
     int renders_ = 0;
 };
+
+// light_panel.cpp (LIGHTS) still names the estimate by its old name; remove once it says
+// SourceEstimate.
+using StillEstimate = SourceEstimate;
 
 } // namespace lumis::editor

@@ -14,6 +14,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <osgShadow/ShadowedScene>
+#include <osgShadow/ViewDependentShadowMap>
 
 namespace lumis {
 namespace {
@@ -39,6 +40,12 @@ struct LiveArScene::Impl {
     EnvironmentProbe probe;
     osg::ref_ptr<osg::Uniform> camera_position;
     osg::ref_ptr<osgShadow::ShadowedScene> shadowed;
+    // The shadow technique of each quality: a ViewDependentShadowMap makes its map's texture
+    // when it first draws, at the settings' size then, so each size has a technique of its own
+    // (swapped in, never re-made).
+    osg::ref_ptr<osgShadow::ShadowTechnique> full_shadows, interactive_shadows;
+    osg::Vec2s full_shadow_size;
+    RenderQuality quality = RenderQuality::Full;
     std::unique_ptr<OffscreenRenderer> renderer;
     std::unique_ptr<ArCompositor> compositor;
     // The last estimate (its lights and ambient SH) and what the rig gets: those lights merged
@@ -96,6 +103,8 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
     s.rig->addChild(s.view->realRoot());
     s.rig->addChild(s.view->virtualRoot());
     s.shadowed = makeShadowedScene(s.rig.get());
+    s.full_shadows = s.shadowed->getShadowTechnique();
+    s.full_shadow_size = s.shadowed->getShadowSettings()->getTextureSize();
 
     s.renderer = std::make_unique<OffscreenRenderer>(w, h);
     s.renderer->setScene(s.shadowed.get());
@@ -181,12 +190,40 @@ void LiveArScene::apply(const FrameOutputs& outputs)
         setCamera(outputs.tracking->camera);
 }
 
-ArFrame LiveArScene::render(const cv::Mat& camera_frame)
+void LiveArScene::prepareRender(RenderQuality quality)
 {
     Impl& s = *impl_;
     // A virtual light moved, appeared or went since the rig was fed: feed it again.
     if (s.rig_fed ? s.view->lightsVersion() != s.lights_version : !s.view->virtualLights().empty())
         feedRig();
+    if (quality == s.quality)
+        return;
+    s.quality = quality;
+    osgShadow::ShadowSettings& settings = *s.shadowed->getShadowSettings();
+    if (quality == RenderQuality::Interactive) {
+        constexpr auto side = static_cast<short>(kInteractiveShadowMapSize);
+        settings.setTextureSize(osg::Vec2s(side, side));
+        if (!s.interactive_shadows)
+            s.interactive_shadows = new osgShadow::ViewDependentShadowMap;
+        s.shadowed->setShadowTechnique(s.interactive_shadows.get());
+    } else {
+        settings.setTextureSize(s.full_shadow_size);
+        s.shadowed->setShadowTechnique(s.full_shadows.get());
+    }
+}
+
+cv::Mat LiveArScene::renderModel(RenderQuality quality)
+{
+    prepareRender(quality);
+    cv::Mat rgb;
+    cv::cvtColor(impl_->renderer->renderRgbaFloat(), rgb, cv::COLOR_RGBA2RGB);
+    return rgb;
+}
+
+ArFrame LiveArScene::render(const cv::Mat& camera_frame, RenderQuality quality)
+{
+    Impl& s = *impl_;
+    prepareRender(quality);
     if (camera_frame.type() == CV_8UC3) {
         // sRGB → linear: the exact transfer function tabulated for the 256 byte values.
         if (s.srgb_lut.empty()) {

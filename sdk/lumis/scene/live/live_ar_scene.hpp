@@ -52,9 +52,19 @@ public:
     void setLocalSample(int object_id, const LocalSample* sample);
     void setCamera(const PinholeCamera& camera);
 
+    // How much a picture may cost. Interactive is for pictures that are replaced within a
+    // fraction of a second (an editor's drag): the shadow map has kInteractiveShadowMapSize² texels
+    // instead of the scene's (the shadows are blockier); everything else is drawn as in Full.
+    enum class RenderQuality { Full, Interactive };
+    static constexpr int kInteractiveShadowMapSize = 512;
+
     // Renders over `camera_frame` (CV_32FC3 linear, or CV_8UC3 sRGB; resized to the render
     // size when it differs).
-    ArFrame render(const cv::Mat& camera_frame);
+    ArFrame render(const cv::Mat& camera_frame, RenderQuality quality = RenderQuality::Full);
+    // The modelled real scene and the virtual objects in one pass, as ArFrame::with_virtual
+    // (CV_32FC3 linear): a view with no camera frame to composite over (an editor's free
+    // camera) needs neither the real-only pass nor the mask.
+    cv::Mat renderModel(RenderQuality quality = RenderQuality::Full);
 
     int width() const;
     const RenderTiming& lastRenderTiming() const; // of the last pass
@@ -69,6 +79,7 @@ private:
     LiveArScene(const SceneDocument& document, int width, int height, Still);
     void init(const SceneDocument& document, SceneDocument* follow, int width, int height);
     void feedRig();
+    void prepareRender(RenderQuality quality); // the rig fed, the quality's shadow technique in place
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
