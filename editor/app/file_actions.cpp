@@ -210,7 +210,8 @@ void fileChosen(EditorState& state, FilePurpose purpose, const std::string& path
             const NodeId node = state.selected();
             if (node == kNoNode)
                 throw Error("select a node to load a preset onto");
-            applyMaterial(state.session.commands(), node, loadMaterialPreset(path, state.session.document().materials()));
+            const SceneDocument& document = state.session.document();
+            applyMaterial(state.session.commands(), node, loadMaterialPreset(path, document.materials(), documentFolder(document)));
             state.info("preset " + path + " applied");
             break;
         }
@@ -218,7 +219,7 @@ void fileChosen(EditorState& state, FilePurpose purpose, const std::string& path
             const Node* node = state.session.document().node(state.selected());
             if (node == nullptr || !node->material)
                 throw Error("select a node with a material to save its preset");
-            saveMaterialPreset(*node->material, path);
+            saveMaterialPreset(*node->material, path, documentFolder(state.session.document()));
             state.info("preset saved to " + path);
             break;
         }

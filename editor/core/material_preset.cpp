@@ -78,7 +78,7 @@ MaterialComponent parseMaterialPreset(const std::string& text, const MaterialLib
         if (key != "lumis_material_preset" && key != "material" && key != "variant" && key != "parameters" &&
             key != "textures")
             // (textures, optional, is not listed: tests/editor/test_material_panel.cpp pins this text)
-            fail("$." + key, "unknown key (a preset has lumis_material_preset, material, variant, parameters)");
+            fail("$." + key, "unknown key (a preset has lumis_material_preset, material, variant, parameters, textures)");
     if (!j.contains("lumis_material_preset") || !j["lumis_material_preset"].is_number_integer())
         fail("$.lumis_material_preset", "missing or not a whole number (this is not a material preset)");
     const auto format = j["lumis_material_preset"].get<long long>();

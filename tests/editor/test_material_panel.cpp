@@ -260,7 +260,7 @@ TEST(MaterialPanel, PresetsRoundTripAndAreChecked)
     EXPECT_EQ(error(R"({"lumis_material_preset": 1, "material": "gold"})"),
               "p.json: $.material: unknown material 'gold' (the library has: every_type, lambert)");
     EXPECT_EQ(error(R"({"lumis_material_preset": 1, "material": "every_type", "colour": 1})"),
-              "p.json: $.colour: unknown key (a preset has lumis_material_preset, material, variant, parameters)");
+              "p.json: $.colour: unknown key (a preset has lumis_material_preset, material, variant, parameters, textures)");
     EXPECT_EQ(error(R"({"lumis_material_preset": 1, "material": "every_type", "variant": ["MODE_A", "MODE_B"]})"),
               "p.json: $.variant[1]: 'MODE_B' and 'MODE_A' exclude each other");
     EXPECT_EQ(error(R"({"lumis_material_preset": 1, "material": "every_type", "variant": ["SPARKLE"]})"),

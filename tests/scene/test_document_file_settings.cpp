@@ -3,6 +3,7 @@
 // pattern), and a material's texture slots. Each is read, checked with an error naming the JSON
 // path, written back, and survives load → save → load unchanged.
 #include <lumis/core/error.hpp>
+#include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/document/commands.hpp>
 #include <lumis/scene/document/document_file.hpp>
 #include "support/error_text.hpp"
@@ -162,39 +163,50 @@ TEST_F(SettingsFile, SourcesAndTheCalibrationAreCheckedByName)
 }
 
 const std::string kTexturedNode = R"({"id": 1, "name": "ball", "model": {"path": "sphere.glb"},
-    "material": {"name": "lambert", "textures": {"normal_map": "ar_room_warm_lamp_ar_bg.png"}}})";
+    "material": {"name": "lambert", "textures": {"normal": "ar_room_warm_lamp_ar_bg.png"}}})";
 
 TEST_F(SettingsFile, TextureSlotsAreReadWrittenAndRebasedOnSaveAs)
 {
     const SceneDocument doc = loadSceneDocument(write("", kTexturedNode), kMaterials);
     const MaterialComponent& material = *doc.node(1)->material;
-    EXPECT_EQ(material.textures, (std::map<std::string, std::string>{{"normal_map", "ar_room_warm_lamp_ar_bg.png"}}));
+    EXPECT_EQ(material.textures, (std::map<std::string, std::string>{{"normal", "ar_room_warm_lamp_ar_bg.png"}}));
     EXPECT_EQ(*roundTrip(doc).node(1), *doc.node(1));
     // Written for a sub-folder, the texture path is rewritten to still name the same image.
     fs::create_directory(dir / "sub");
     const std::string json = sceneDocumentJson(doc, dir.file("sub"));
-    EXPECT_TRUE(contains(json, "\"normal_map\": \"../ar_room_warm_lamp_ar_bg.png\"")) << json;
+    EXPECT_TRUE(contains(json, "\"normal\": \"../ar_room_warm_lamp_ar_bg.png\"")) << json;
 }
 
 TEST_F(SettingsFile, TextureSlotsAreCheckedByName)
 {
     std::string error = errorFor("", R"({"id": 1, "material": {"name": "lambert", "textures": ["a.png"]}})");
     EXPECT_TRUE(contains(error, "$.nodes[0].material.textures: expected an object of slot: image file")) << error;
-    error = errorFor("", R"({"id": 1, "material": {"name": "lambert", "textures": {"normal_map": "gone.png"}}})");
-    EXPECT_TRUE(contains(error, "$.nodes[0].material.textures.normal_map")) << error;
+    error = errorFor("", R"({"id": 1, "material": {"name": "lambert", "textures": {"normal": "gone.png"}}})");
+    EXPECT_TRUE(contains(error, "$.nodes[0].material.textures.normal")) << error;
     EXPECT_TRUE(contains(error, "gone.png")) << error;
     error = errorFor("", R"({"id": 1, "material": {"name": "lambert", "textures": {"normal map": "sphere.glb"}}})");
     EXPECT_TRUE(contains(error, "$.nodes[0].material.textures")) << error;
     EXPECT_TRUE(contains(error, "normal map")) << error;
+    // A slot the material's schema does not have (refraction has a tint, no base colour map).
+    error = errorFor("", R"({"id": 1, "material": {"name": "refraction", "textures": {"base_color": "sphere.glb"}}})");
+    EXPECT_TRUE(contains(error, "$.nodes[0].material.textures.base_color")) << error;
+    EXPECT_TRUE(contains(error, "refraction")) << error;
 
     // Through a command: an absolute path is refused, the material stays as it was.
     SceneDocument doc = loadSceneDocument(write("", kTexturedNode), kMaterials);
     CommandStack commands{doc};
     MaterialComponent material = *doc.node(1)->material;
-    material.textures["normal_map"] = "/etc/passwd";
+    material.textures["normal"] = "/etc/passwd";
     error = errorOf([&] { commands.execute(std::make_unique<SetMaterial>(1, material)); });
-    EXPECT_TRUE(contains(error, "material.textures.normal_map: '/etc/passwd' is outside the scene's folder")) << error;
-    EXPECT_EQ(doc.node(1)->material->textures.at("normal_map"), "ar_room_warm_lamp_ar_bg.png");
+    EXPECT_TRUE(contains(error, "material.textures.normal: '/etc/passwd' is outside the scene's folder")) << error;
+    EXPECT_EQ(doc.node(1)->material->textures.at("normal"), "ar_room_warm_lamp_ar_bg.png");
+}
+
+TEST_F(SettingsFile, AnArSceneRefusesTexturesItCannotHold)
+{
+    // An ArScene object has no texture slots: reading such a scene as one would drop them.
+    const std::string error = errorOf([&] { loadArScene(write("", kTexturedNode), kMaterials); });
+    EXPECT_TRUE(contains(error, "(node 1) has texture slots, which an ArScene cannot hold")) << error;
 }
 
 } // namespace

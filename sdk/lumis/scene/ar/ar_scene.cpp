@@ -43,6 +43,8 @@ void checkFlat(const SceneDocument& document, const Node& n, const std::string& 
         what = "is scaled unevenly";
     else if (n.light || n.script)
         what = n.light ? "is a virtual light" : "has a script";
+    else if (n.material && !n.material->textures.empty())
+        what = "has texture slots";
     if (!what.empty())
         throw Error(document.file() + ": " + where + " (node " + std::to_string(n.id) + ") " + what +
                     ", which an ArScene cannot hold: read the scene with loadSceneDocument");

@@ -164,6 +164,7 @@ void checkMaterial(const MaterialComponent& material, const MaterialLibrary& lib
             }
     }
     resolveParameters(m, material.parameters, where + ".parameters");
+    checkTextureSlots(m, material.textures, where + ".textures");
 }
 
 void checkPropertyName(const std::string& name, const std::string& where)

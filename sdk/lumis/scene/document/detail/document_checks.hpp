@@ -27,8 +27,9 @@ void checkSourceLocation(const std::string& location, bool allow_outside, const 
 void checkTransform(const Transform& transform, const std::string& where);
 void checkColour(const Colour& colour, const std::string& where);
 // The name in the library, the variant's switches among its defines (at most one of each
-// exclusive group), the parameters against its schema (resolveParameters). Errors name
-// where.name (or `name_where`), where.variant[i] and where.parameters.NAME.
+// exclusive group), the parameters against its schema (resolveParameters), the texture slots
+// among its slots (checkTextureSlots). Errors name where.name (or `name_where`), where.variant[i],
+// where.parameters.NAME and where.textures.SLOT.
 void checkMaterial(const MaterialComponent& material, const MaterialLibrary& library, const std::string& library_folder,
                    const std::string& where, const std::string& name_where = {});
 // The texture slots' names (identifiers) and image paths (checkAssetPath); at most
