@@ -84,8 +84,4 @@ private:
     int renders_ = 0;
 };
 
-// light_panel.cpp (LIGHTS) still names the estimate by its old name; remove once it says
-// SourceEstimate.
-using StillEstimate = SourceEstimate;
-
 } // namespace lumis::editor
