@@ -66,6 +66,7 @@ void perform(EditorState& state, Action action)
         case Action::RotateMode: state.gizmo_mode = GizmoMode::Rotate; break;
         case Action::ScaleMode: state.gizmo_mode = GizmoMode::Scale; break;
         case Action::ToggleSnap: state.snap.enabled = !state.snap.enabled; break;
+        case Action::DropOnPlane: dropSelectedOnPlane(state); break;
         case Action::PlayPause: state.playing = !state.playing; break;
         case Action::Help: state.show_help = !state.show_help; break;
         }

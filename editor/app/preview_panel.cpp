@@ -19,7 +19,9 @@ void drawPreview(EditorState& state, const Layout& layout)
     if (state.preview) {
         try {
             const std::optional<MaterialComponent> material = node ? node->material : std::nullopt;
-            if (state.preview->update(material, state.viewport->estimate())) {
+            const SceneDocument& document = state.session.document();
+            const bool interactive = ImGui::IsAnyItemActive() || state.playing; // as the viewport (editor_app.cpp)
+            if (state.preview->update(material, state.viewport->estimate(), documentFolder(document), interactive)) {
                 state.preview_texture.upload(state.preview->image());
                 state.timing.preview_ms = state.preview->lastRenderMs();
             }

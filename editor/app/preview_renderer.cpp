@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <chrono>
+#include <filesystem>
 
 #ifndef LUMIS_EDITOR_DATA_DIR
 #error "LUMIS_EDITOR_DATA_DIR must name the data folder (editor/app/CMakeLists.txt)"
@@ -79,15 +80,22 @@ PreviewRenderer::~PreviewRenderer()
     scene_.reset();
 }
 
-bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate)
+bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate,
+                             const std::string& asset_folder, bool interactive)
 {
-    const MaterialComponent wanted = material.value_or(MaterialComponent{});
+    MaterialComponent wanted = material.value_or(MaterialComponent{});
+    // The ball's document has no folder of its own: its textures are named absolutely.
+    for (auto& [slot, path] : wanted.textures)
+        path = std::filesystem::absolute(std::filesystem::path(asset_folder) / path).lexically_normal().string();
     const bool material_changed = !shown_ || *shown_ != wanted;
-    // Another material or variant may read more of the estimate (the prefiltered environment
-    // is handed over only to a scene whose materials read it): apply it again then.
-    const bool reads_changed = !shown_ || shown_->name != wanted.name || shown_->variant != wanted.variant;
+    // Another material, variant or texture may read more of the estimate (the prefiltered
+    // environment is handed over only to a scene whose materials read it) or switch a define on
+    // (a texture slot's): set the whole material and apply the estimate again then.
+    const bool reads_changed =
+        !shown_ || shown_->name != wanted.name || shown_->variant != wanted.variant || shown_->textures != wanted.textures;
     const bool estimate_changed = estimate.version() != estimate_version_;
-    if (drawn_ && !material_changed && !estimate_changed)
+    const bool full_again = reduced_ && !interactive; // the drag ended: the full picture
+    if (drawn_ && !material_changed && !estimate_changed && !full_again)
         return false;
     if (material_changed) {
         try {
@@ -121,7 +129,9 @@ bool PreviewRenderer::update(const std::optional<MaterialComponent>& material, c
         if ((estimate_changed || reads_changed) && estimate.outputs() != nullptr)
             scene_->apply(*estimate.outputs());
         estimate_version_ = estimate.version();
-        image_ = linearToSrgb8(scene_->render(background_).composite);
+        const auto quality = interactive ? LiveArScene::RenderQuality::Interactive : LiveArScene::RenderQuality::Full;
+        image_ = linearToSrgb8(scene_->render(background_, quality).composite);
+        reduced_ = interactive;
     }
     last_render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     drawn_ = true;

@@ -29,7 +29,11 @@ public:
     // Draws `material` (nullopt: the default lambert) when it or the estimate changed since the
     // last picture. Returns true when image() is new. A material the library refuses leaves the
     // last picture and sets error().
-    bool update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate);
+    // `asset_folder`: what the material's relative texture paths are relative to (the scene's
+    // folder). While `interactive` (a slider held), the ball is drawn with the small shadow map
+    // (LiveArScene::RenderQuality::Interactive); the full picture follows when it is let go.
+    bool update(const std::optional<MaterialComponent>& material, const SourceEstimate& estimate,
+                const std::string& asset_folder = {}, bool interactive = false);
     const cv::Mat& image() const { return image_; } // CV_8UC3 sRGB RGB
     double lastRenderMs() const { return last_render_ms_; }
     const std::string& error() const { return error_; }
@@ -45,6 +49,7 @@ private:
     double last_render_ms_ = 0;
     std::string error_;
     bool drawn_ = false;
+    bool reduced_ = false; // the last picture was drawn at the interactive quality
 };
 
 } // namespace lumis::editor

@@ -1,5 +1,5 @@
 // The timing panel: FPS and the last frame's parts (ImGui, viewport, preview, behaviours), the
-// renders' own times, and the still estimate's pipeline stages.
+// renders' own times, and the source estimate's pipeline stages.
 #include "panels.hpp"
 
 #include <imgui.h>

@@ -120,6 +120,8 @@ const std::vector<Shortcut>& shortcuts()
         {Action::RotateMode, chord("E"), "Rotate", "Gizmo: rotate about an axis"},
         {Action::ScaleMode, chord("R"), "Scale", "Gizmo: scale along an axis, or uniformly from the centre"},
         {Action::ToggleSnap, chord("G"), "Snap", "Snapping on or off (grid step, angle step, scale step)"},
+        {Action::DropOnPlane, chord("End"), "Drop on plane",
+         "Let the selected node down onto the floor or the table top under it (else the nearest plane)"},
         {Action::PlayPause, chord("Space"), "Play / pause", "Run or pause the scene's behaviours (Lua scripts)"},
         {Action::Help, chord("F1"), "Help", "Show this list"},
     };

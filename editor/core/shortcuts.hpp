@@ -25,7 +25,7 @@ bool isKeyName(std::string_view name); // one of the names above, exactly
 
 enum class Action {
     Undo, Redo, Save, SaveAs, Open, New, Duplicate, Delete, Focus,
-    TranslateMode, RotateMode, ScaleMode, ToggleSnap, PlayPause, Help,
+    TranslateMode, RotateMode, ScaleMode, ToggleSnap, DropOnPlane, PlayPause, Help,
 };
 
 struct Shortcut {

@@ -56,6 +56,7 @@ TEST(Shortcuts, TableHasTheIssuesChords)
     EXPECT_EQ(actionFor(parseChord("e")), Action::RotateMode);
     EXPECT_EQ(actionFor(parseChord("r")), Action::ScaleMode);
     EXPECT_EQ(actionFor(parseChord("g")), Action::ToggleSnap);
+    EXPECT_EQ(actionFor(parseChord("end")), Action::DropOnPlane);
     EXPECT_EQ(actionFor(parseChord("space")), Action::PlayPause);
     EXPECT_EQ(actionFor(parseChord("f1")), Action::Help);
     EXPECT_EQ(actionFor(parseChord("ctrl+w")), std::nullopt); // W alone is a mode, not Ctrl+W
