@@ -47,6 +47,8 @@ public:
     const SourceStream* panoramaSource() const { return panorama_.get(); }
     const SourceStream* frameSource() const { return frame_.get(); }
     const FrameOutputs* outputs() const { return outputs_; }
+    // The pipeline's per-stage statistics (runs, skips, times) since load(); null without one.
+    const FramePipeline* pipeline() const { return pipeline_.get(); }
     const LightEstimate& estimate() const;
     // The AR camera frame at the camera's size: CV_8UC3 sRGB RGB or CV_32FC3 linear (as the
     // source gave it; LiveArScene::render takes both).
