@@ -74,6 +74,17 @@ if(copy STREQUAL "")
   message(FATAL_ERROR "the saved scene has no 'sphere 2' (the duplicate):\n${scene}")
 endif()
 expect_between("${copy}" "transform;position;1" 0.56 2.0)
+# The lamp is pinned where the detector found it (the light panel's pin, saved in the settings).
+string(JSON pin_count ERROR_VARIABLE no_pins LENGTH "${scene}" settings estimate light_pins)
+if(no_pins OR NOT pin_count EQUAL 1)
+  message(FATAL_ERROR "the saved scene should hold one light pin (settings.estimate.light_pins):\n${scene}")
+endif()
+string(JSON pin GET "${scene}" settings estimate light_pins 0)
+string(JSON pin_suppress GET "${pin}" suppress)
+if(pin_suppress)
+  message(FATAL_ERROR "the pin should hold the lamp, not suppress it: ${pin}")
+endif()
+expect_between("${pin}" "irradiance" 0.01 1000.0)
 
 # ---- The screenshots
 foreach(shot viewport preview preview_ior)
