@@ -37,6 +37,7 @@
 #include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/core/pipeline/frame_change.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>
+#include <lumis/core/pipeline/light_placement.hpp>
 #include <lumis/core/pipeline/pipeline_demand.hpp>
 #include <lumis/core/pipeline/stage_stats.hpp>
 #include <lumis/core/polarization/false_light.hpp>

@@ -15,4 +15,15 @@ const char* toString(RejectionReason reason)
     return "?";
 }
 
+const char* toString(LightPlacement placement)
+{
+    switch (placement) {
+    case LightPlacement::None: return "none";
+    case LightPlacement::Pinned: return "pinned";
+    case LightPlacement::Mesh: return "mesh";
+    case LightPlacement::Plane: return "plane";
+    }
+    return "?";
+}
+
 } // namespace lumis

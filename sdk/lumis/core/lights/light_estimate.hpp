@@ -23,6 +23,20 @@ struct LightPolarization {
     bool uncertain = false;      // saturated pixels in a capture: DoLP unreliable, not judged
 };
 
+// How a light got a position (docs/lights.md, "Positions"). Without one it is a distant direction.
+enum class LightPlacement {
+    None,   // directional: no depth known along its direction
+    Pinned, // the user's distance (LightPin::distance_m)
+    Mesh,   // its ray from the panorama's position met the real-scene mesh
+    Plane,  // its ray met a detected plane (a ceiling lamp)
+};
+
+const char* toString(LightPlacement placement);
+
+// Longest distance a light may be placed at, metres: beyond it a room's light is as good as
+// directional, and the range keeps positions far from float overflow in the renderer.
+inline constexpr double kMaxLightDistance = 1000.0;
+
 struct Light {
     int id = 0;                          // identity across frames: the LightTracker's stable id (> 0,
                                          // never reused); 0 = not tracked (a one-shot detection)
@@ -40,6 +54,10 @@ struct Light {
     bool saturated = false;              // the source clipped inside the light: intensity and
                                          // irradiance are lower bounds
     LightPolarization polarization;
+    // Where the light is, when the scene knows its depth; placement None leaves it directional.
+    LightPlacement placement = LightPlacement::None;
+    double distance_m = 0.0;  // from the panorama's position along `direction`; 0 when None
+    glm::dvec3 position{0.0}; // panorama position + distance_m · direction (world); unused when None
 };
 
 // Why a measured candidate is not among the lights. Nothing is dropped silently: the estimate

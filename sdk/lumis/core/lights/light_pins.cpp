@@ -66,7 +66,7 @@ std::optional<std::size_t> nearestUnclaimed(const std::vector<Entry>& entries, c
 }
 
 // The light as the pin holds it. `base` supplies what a pin does not set (id, polarization).
-Light pinnedLight(const LightPin& pin, Light base, double total_irradiance)
+Light pinnedLight(const LightPin& pin, Light base, double total_irradiance, const glm::dvec3& panorama_position)
 {
     Light& light = base;
     light.direction = directionOfDegrees(pin.azimuth_deg, pin.elevation_deg);
@@ -84,6 +84,15 @@ Light pinnedLight(const LightPin& pin, Light base, double total_irradiance)
     const double mean_luminance = total_irradiance / (4.0 * equirect::kPi);
     light.relative_intensity = mean_luminance > 0.0 ? light.intensity / mean_luminance : 0.0;
     light.saturated = false; // the user's values are not a clipped measurement
+    if (pin.distance_m) {
+        light.placement = LightPlacement::Pinned;
+        light.distance_m = *pin.distance_m;
+        light.position = panorama_position + light.distance_m * light.direction;
+    } else {
+        light.placement = LightPlacement::None;
+        light.distance_m = 0.0;
+        light.position = glm::dvec3(0.0);
+    }
     return light;
 }
 
@@ -112,6 +121,8 @@ void validate(const LightPin& pin, const std::string& where)
     if (!std::isfinite(pin.irradiance) || pin.irradiance < 0.0)
         throw Error(where + ".irradiance: expected a finite value >= 0, not " + number(pin.irradiance));
     requireIn(pin.angular_radius_deg, 0.0, 90.0, true, where, "angular_radius_deg", "degrees in (0, 90]");
+    if (pin.distance_m)
+        requireIn(*pin.distance_m, 0.0, kMaxLightDistance, true, where, "distance_m", "metres in (0, 1000]");
 }
 
 LightPin pinOf(const Light& light)
@@ -125,10 +136,12 @@ LightPin pinOf(const Light& light)
     // A detection's size is > 0; the thesis mode and hand-made lights may give none.
     const double radius = std::isfinite(light.angular_radius_deg) ? light.angular_radius_deg : 0.0;
     pin.angular_radius_deg = std::clamp(radius, 0.01, 90.0);
+    if (light.placement != LightPlacement::None && std::isfinite(light.distance_m) && light.distance_m > 0.0)
+        pin.distance_m = std::min(light.distance_m, kMaxLightDistance);
     return pin;
 }
 
-void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins)
+void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins, const glm::dvec3& panorama_position)
 {
     if (pins.empty())
         return;
@@ -149,7 +162,7 @@ void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins)
             if (pin.suppress)
                 suppressed_by[*k] = &pin;
             else
-                lights[*k] = pinnedLight(pin, lights[*k], estimate.total_irradiance); // keeps its id
+                lights[*k] = pinnedLight(pin, lights[*k], estimate.total_irradiance, panorama_position); // keeps its id
             continue;
         }
         if (pin.suppress)
@@ -157,10 +170,10 @@ void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins)
         if (const std::optional<std::size_t> k = nearestUnclaimed(rejected, rejected_claimed, match, rejectedDirection)) {
             rejected_claimed[*k] = true;
             rejected_promoted[*k] = true;
-            added.push_back(pinnedLight(pin, rejected[*k].light, estimate.total_irradiance));
+            added.push_back(pinnedLight(pin, rejected[*k].light, estimate.total_irradiance, panorama_position));
             continue;
         }
-        added.push_back(pinnedLight(pin, Light{}, estimate.total_irradiance)); // id 0: no track
+        added.push_back(pinnedLight(pin, Light{}, estimate.total_irradiance, panorama_position)); // id 0: no track
     }
 
     estimate.lights.clear();

@@ -8,6 +8,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct LightPin {
     glm::dvec3 colour{1.0};         // linear RGB, each >= 0, not all 0 (normalised to max 1)
     double irradiance = 0.0;        // luminance of ∫ L dω over the light, >= 0
     double angular_radius_deg = 0.5; // (0, 90]: the disc's size, which sets its shadow softness
+    // Metres from the panorama's position, (0, kMaxLightDistance]: the light becomes a positioned
+    // one (placement Pinned), whatever a ray from the panorama meets. None: a direction only.
+    // Last, so that aggregate initialisers written before it stay valid.
+    std::optional<double> distance_m{}; // an explicit initialiser: older aggregate initialisers stay warning-free
     bool operator==(const LightPin&) const = default;
 };
 
@@ -41,7 +46,10 @@ void validate(const LightPin& pin, const std::string& where = "light pin");
 LightPin pinOf(const Light& light);
 
 // Applies the pins in order. Each detected light or candidate is matched by at most one pin.
-// The lights stay sorted strongest first.
-void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins);
+// The lights stay sorted strongest first. A pinned light with a distance is placed at
+// panorama_position + distance · direction; one without loses any position it had (its
+// direction may have moved), so a later placement (light_placement.hpp) may find one.
+void applyLightPins(LightEstimate& estimate, const std::vector<LightPin>& pins,
+                    const glm::dvec3& panorama_position = glm::dvec3(0.0));
 
 } // namespace lumis

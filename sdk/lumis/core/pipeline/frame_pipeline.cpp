@@ -71,6 +71,10 @@ FramePipeline::FramePipeline(FramePipelineOptions options)
     validate(options_.detection);
     for (std::size_t k = 0; k < options_.light_pins.size(); ++k)
         validate(options_.light_pins[k], "frame pipeline: light_pins[" + std::to_string(k) + "]");
+    for (int axis = 0; axis < 3; ++axis)
+        if (!std::isfinite(options_.panorama_position[axis]))
+            throw Error("frame pipeline: panorama_position must be finite, not " +
+                        std::to_string(options_.panorama_position[axis]) + " on axis " + "xyz"[axis]);
     for (std::size_t s = 0; s < kStageCount; ++s)
         if (options_.interval[s] < 1)
             throw Error(std::string("frame pipeline: the interval of stage '") + toString(static_cast<Stage>(s)) +
@@ -169,7 +173,7 @@ const FrameOutputs& FramePipeline::process(const Frame* panorama_frame, const Fr
         out_.estimate.timestamp_s = out_.timestamp_s; // the capture time of the frame it stands for
         // Once per new estimate (a kept one has them already): the filter tracks the detector's
         // lights, and the user's word stands over both.
-        applyLightPins(out_.estimate, options_.light_pins);
+        applyLightPins(out_.estimate, options_.light_pins, options_.panorama_position);
     }
     if (!cube_.empty())
         out_.cube_map = &cube_;

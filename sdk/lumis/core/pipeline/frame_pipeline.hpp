@@ -17,6 +17,8 @@
 #include <lumis/core/tracking/camera_intrinsics.hpp>
 #include <lumis/core/tracking/marker_tracker.hpp>
 
+#include <glm/vec3.hpp>
+
 #include <array>
 #include <map>
 #include <memory>
@@ -31,6 +33,9 @@ struct FramePipelineOptions {
     // The user's lights over the detector's (light_pins.hpp), applied after the filter to every
     // estimate reported; each is checked by the constructor.
     std::vector<LightPin> light_pins;
+    // Where the 360° camera stands (world, metres): a pin's distance places its light at
+    // panorama_position + distance · direction (docs/lights.md, "Positions"). Finite.
+    glm::dvec3 panorama_position{0.0};
     CubeMapUpdateOptions cube_map = liveCubeMapOptions(); // 128² faces, changed faces only
     SpecularPrefilterOptions prefilter;
     LocalSamplerOptions local_samples;
