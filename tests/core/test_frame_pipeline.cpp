@@ -19,20 +19,7 @@ using namespace lumis::test;
 
 lumis::Frame panoramaFrame(const std::vector<DiscLight>& lights, std::uint32_t seed = 1, int width = 512)
 {
-    SyntheticScene scene;
-    scene.width = width;
-    scene.background_kind = Background::Noisy;
-    scene.background = {0.05, 0.05, 0.05};
-    scene.noise_amplitude = 0.05;
-    scene.seed = seed;
-    scene.lights = lights;
-    lumis::Frame frame;
-    frame.data = renderSyntheticPanorama(scene).rgb;
-    frame.format = lumis::PixelFormat::RgbFloat;
-    frame.width = frame.data.cols;
-    frame.height = frame.data.rows;
-    frame.sequence = seed;
-    return frame;
+    return noisyRoomFrame(lights, seed, width);
 }
 
 const DiscLight kLamp{directionFromDegrees(30.0, 45.0), 3.0, {20.0, 18.0, 15.0}};

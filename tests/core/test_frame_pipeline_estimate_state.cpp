@@ -14,19 +14,7 @@ using lumis::EstimateState;
 
 lumis::Frame panoramaFrame(const std::vector<DiscLight>& lights, std::uint32_t seed, double timestamp_s)
 {
-    SyntheticScene scene;
-    scene.width = 512;
-    scene.background_kind = Background::Noisy;
-    scene.background = {0.05, 0.05, 0.05};
-    scene.noise_amplitude = 0.05;
-    scene.seed = seed;
-    scene.lights = lights;
-    lumis::Frame frame;
-    frame.data = renderSyntheticPanorama(scene).rgb;
-    frame.format = lumis::PixelFormat::RgbFloat;
-    frame.width = frame.data.cols;
-    frame.height = frame.data.rows;
-    frame.sequence = seed;
+    lumis::Frame frame = noisyRoomFrame(lights, seed);
     frame.timestamp_s = timestamp_s;
     return frame;
 }

@@ -15,20 +15,7 @@ using namespace lumis::test;
 
 lumis::Frame lampFrame(std::uint32_t seed)
 {
-    SyntheticScene scene;
-    scene.width = 512;
-    scene.background_kind = Background::Noisy;
-    scene.background = {0.05, 0.05, 0.05};
-    scene.noise_amplitude = 0.05;
-    scene.seed = seed;
-    scene.lights = {DiscLight{directionFromDegrees(30.0, 45.0), 3.0, {20.0, 18.0, 15.0}}};
-    lumis::Frame frame;
-    frame.data = renderSyntheticPanorama(scene).rgb;
-    frame.format = lumis::PixelFormat::RgbFloat;
-    frame.width = frame.data.cols;
-    frame.height = frame.data.rows;
-    frame.sequence = seed;
-    return frame;
+    return noisyRoomFrame({DiscLight{directionFromDegrees(30.0, 45.0), 3.0, {20.0, 18.0, 15.0}}}, seed);
 }
 
 lumis::FramePipelineOptions pinnedAt(double distance_m, bool filter)

@@ -14,23 +14,7 @@ namespace {
 using namespace lumis::test;
 using lumis::RejectionReason;
 
-lumis::Frame panoramaFrame(const std::vector<DiscLight>& lights, std::uint32_t seed)
-{
-    SyntheticScene scene;
-    scene.width = 512;
-    scene.background_kind = Background::Noisy;
-    scene.background = {0.05, 0.05, 0.05};
-    scene.noise_amplitude = 0.05;
-    scene.seed = seed;
-    scene.lights = lights;
-    lumis::Frame frame;
-    frame.data = renderSyntheticPanorama(scene).rgb;
-    frame.format = lumis::PixelFormat::RgbFloat;
-    frame.width = frame.data.cols;
-    frame.height = frame.data.rows;
-    frame.sequence = seed;
-    return frame;
-}
+lumis::Frame panoramaFrame(const std::vector<DiscLight>& lights, std::uint32_t seed) { return noisyRoomFrame(lights, seed); }
 
 const DiscLight kLamp{directionFromDegrees(30.0, 45.0), 3.0, {20.0, 18.0, 15.0}};
 const DiscLight kReflection{directionFromDegrees(-100.0, 20.0), 3.0, {10.0, 10.0, 12.0}};

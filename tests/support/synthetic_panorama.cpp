@@ -540,4 +540,22 @@ Light makeLight(const glm::dvec3& direction, double irradiance)
     return l;
 }
 
+Frame noisyRoomFrame(const std::vector<DiscLight>& lights, std::uint32_t seed, int width)
+{
+    SyntheticScene scene;
+    scene.width = width;
+    scene.background_kind = Background::Noisy;
+    scene.background = {0.05, 0.05, 0.05};
+    scene.noise_amplitude = 0.05;
+    scene.seed = seed;
+    scene.lights = lights;
+    Frame frame;
+    frame.data = renderSyntheticPanorama(scene).rgb;
+    frame.format = PixelFormat::RgbFloat;
+    frame.width = frame.data.cols;
+    frame.height = frame.data.rows;
+    frame.sequence = seed;
+    return frame;
+}
+
 } // namespace lumis::test

@@ -2,6 +2,7 @@
 // Analytic equirectangular panoramas with known lights, for tests and benchmarks.
 // Every pixel's value is the exact average over the pixel's footprint on the sphere
 // (supersampled), so a disc light's radiance-weighted centroid is its true direction.
+#include <lumis/core/capture/frame_source.hpp>
 #include <lumis/core/image/panorama.hpp>
 #include <lumis/core/lights/light_estimate.hpp>
 
@@ -38,6 +39,10 @@ struct SyntheticScene {
 
 // Renders the scene as a CV_32FC3 panorama (HDR; clip_level = +inf).
 Panorama renderSyntheticPanorama(const SyntheticScene& scene);
+
+// A 360° camera frame for the pipeline: `lights` over a dim noisy room (radiance 0.05 ± 5 %),
+// `width` × width/2, linear float (PixelFormat::RgbFloat); its sequence number is `seed`.
+Frame noisyRoomFrame(const std::vector<DiscLight>& lights, std::uint32_t seed = 1, int width = 512);
 
 // Clips and quantises to 8-bit sRGB and decodes back, like a PNG from an LDR camera
 // (clip_level = 1).
