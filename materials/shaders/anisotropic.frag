@@ -15,12 +15,11 @@ void main()
     vec3 t = normalize(v_world_tangent.xyz - n * dot(n, v_world_tangent.xyz));
     vec3 b = cross(n, t) * v_world_tangent.w;
     float nv = max(dot(n, v), 1e-4);
-    float shadow = shadowFactor();
     vec3 radiance = u_ambient_strength * albedo / PI * shIrradiance(n);
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
-        vec3 l = u_light_direction[k];
+        vec3 l = lightDirectionAt(k, v_world_position);
         float nl = dot(n, l);
         if (nl <= 0.0)
             continue;
@@ -34,7 +33,7 @@ void main()
                         (hk * max(nl, nv)) * fresnel;
         vec3 diffuse = 28.0 * albedo / (23.0 * PI) * (1.0 - u_specular) * (1.0 - pow(1.0 - 0.5 * nl, 5.0)) *
                        (1.0 - pow(1.0 - 0.5 * nv, 5.0));
-        radiance += (diffuse + specular) * u_light_irradiance[k] * nl * (u_light_shadowed[k] > 0.5 ? shadow : 1.0);
+        radiance += (diffuse + specular) * lightIrradianceAt(k, v_world_position) * nl * lightVisibility(k, v_world_position);
     }
     radiance += imageBasedLight(n, v, 1.5, pow(2.0 / (sqrt(u_nu * u_nv) + 2.0), 0.25));
     gl_FragColor = outputColor(radiance, 1.0);

@@ -11,15 +11,14 @@ void main()
     vec3 albedo = baseColor(u_albedo);
     vec3 v = viewDirection();
     vec3 radiance = albedo / PI * fragmentDiffuseLight(n);
-    float shadow = shadowFactor();
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
-        vec3 l = u_light_direction[k];
+        vec3 l = lightDirectionAt(k, v_world_position);
         float nl = max(dot(n, l), 0.0);
         vec3 h = normalize(l + v);
         float lobe = (u_shininess + 8.0) / (8.0 * PI) * pow(max(dot(n, h), 0.0), u_shininess);
-        radiance += u_specular * lobe * u_light_irradiance[k] * nl * (u_light_shadowed[k] > 0.5 ? shadow : 1.0);
+        radiance += u_specular * lobe * lightIrradianceAt(k, v_world_position) * nl * lightVisibility(k, v_world_position);
     }
     // The glossy environment: the prefiltered level whose GGX lobe matches the exponent
     // (docs/environment.md: r = (2 / (s + 2))^(1/4)).

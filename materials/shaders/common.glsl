@@ -7,10 +7,6 @@
 
 uniform mat4 osg_ViewMatrixInverse;
 
-uniform int u_light_count;
-uniform vec3 u_light_direction[LUMIS_MAX_LIGHTS]; // world, from the scene towards the light
-uniform vec3 u_light_irradiance[LUMIS_MAX_LIGHTS]; // colour × irradiance (∫ L dω)
-uniform float u_light_shadowed[LUMIS_MAX_LIGHTS];  // 1 for the light the shadow map is cast from
 uniform vec3 u_sh[LUMIS_SH_COEFFICIENTS];    // ambient radiance SH, the documented order
 uniform float u_ambient_strength;
 uniform float u_exposure;
@@ -33,54 +29,22 @@ vec3 shIrradiance(vec3 n)
     return max(e, vec3(0.0));
 }
 
-#ifdef SHADOWS
-uniform sampler2DShadow shadowTexture0;      // kShadowMapTextureUnit
-uniform float u_shadow_softness;  // 0 hard … 1 soft: widens the PCF kernel
-varying vec4 v_shadow_coordinates;
+#include "lights.glsl"
+#include "shadows.glsl"
+#include "occlusion.glsl"
 
-#ifdef LUMIS_VERTEX
-void computeShadowCoordinates(vec4 eye)
-{
-    // VDSM (NO_SHADERS) sets the light's projection as eye-linear texgen planes on its base
-    // texture unit, kShadowMapTextureUnit (lumis/scene/materials/shader_interface.hpp), defined here by
-    // material_program as LUMIS_SHADOW_TEXTURE_UNIT.
-    v_shadow_coordinates = vec4(dot(eye, gl_EyePlaneS[LUMIS_SHADOW_TEXTURE_UNIT]),
-                                dot(eye, gl_EyePlaneT[LUMIS_SHADOW_TEXTURE_UNIT]),
-                                dot(eye, gl_EyePlaneR[LUMIS_SHADOW_TEXTURE_UNIT]),
-                                dot(eye, gl_EyePlaneQ[LUMIS_SHADOW_TEXTURE_UNIT]));
-}
-#endif
-
-// Percentage-closer filtering; the kernel grows with the light's angular size.
-float shadowFactor()
-{
-    vec4 c = v_shadow_coordinates;
-    if (c.w <= 0.0)
-        return 1.0;
-    c.z -= 0.0015 * c.w; // depth bias: no self-shadowing acne on lit curved surfaces
-    float radius = mix(0.5, 4.0, clamp(u_shadow_softness, 0.0, 1.0)) / 2048.0 * c.w;
-    float lit = 0.0;
-    for (int i = -2; i <= 2; ++i)
-        for (int j = -2; j <= 2; ++j)
-            lit += shadow2DProj(shadowTexture0, c + vec4(float(i) * radius, float(j) * radius, 0.0, 0.0)).r;
-    return lit / 25.0;
-}
-#else
-float shadowFactor() { return 1.0; }
-#endif
-
-// Diffuse light arriving at a surface, in two parts so that per-vertex lighting can still take
-// shadows per fragment: what the shadow-casting light brings, and everything else (the other
-// lights and the SH ambient).
-void diffuseLight(vec3 n, out vec3 shadowed, out vec3 unshadowed)
+// Diffuse light arriving at a surface at p, in two parts so that per-vertex lighting can still
+// take shadows per fragment: what the lights with a shadow map bring, and everything else (the
+// other lights and the SH ambient, occluded).
+void diffuseLight(vec3 n, vec3 p, out vec3 shadowed, out vec3 unshadowed)
 {
     shadowed = vec3(0.0);
-    unshadowed = u_ambient_strength * shIrradiance(n);
+    unshadowed = u_ambient_strength * shIrradiance(n) * ambientOcclusion(p, n);
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
-        vec3 e = u_light_irradiance[k] * max(dot(n, u_light_direction[k]), 0.0);
-        if (u_light_shadowed[k] > 0.5)
+        vec3 e = lightIrradianceAt(k, p) * max(dot(n, lightDirectionAt(k, p)), 0.0);
+        if (u_light_shadow[k] > 0.5)
             shadowed += e;
         else
             unshadowed += e;
@@ -135,17 +99,40 @@ vec3 baseColor(vec3 albedo)
 
 vec3 viewDirection() { return normalize(u_camera_position - v_world_position); }
 
+// The visibility of the lights that cast shadows, weighted by their strength (1 without any): what
+// a sum over them (per-vertex lighting, the shadow catcher) is multiplied by.
+float mappedLightsVisibility(vec3 p)
+{
+    float weight = 0.0, visible = 0.0;
+    for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
+        if (k >= u_light_count)
+            break;
+        if (u_light_shadow[k] < 0.5)
+            continue;
+        float w = dot(lightIrradianceAt(k, p), vec3(0.2126, 0.7152, 0.0722));
+        weight += w;
+        visible += w * lightVisibility(k, p);
+    }
+    return weight > 0.0 ? visible / weight : 1.0;
+}
+
 // Diffuse irradiance at this fragment (per vertex or per fragment), shadows applied.
 vec3 fragmentDiffuseLight(vec3 n)
 {
-    vec3 shadowed, unshadowed;
+    vec3 p = v_world_position;
 #ifdef PER_VERTEX_LIGHTING
-    shadowed = v_light_shadowed;
-    unshadowed = v_light_unshadowed;
+    return v_light_unshadowed + v_light_shadowed * mappedLightsVisibility(p);
 #else
-    diffuseLight(n, shadowed, unshadowed);
+    vec3 e = u_ambient_strength * shIrradiance(n) * ambientOcclusion(p, n);
+    for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
+        if (k >= u_light_count)
+            break;
+        float nl = max(dot(n, lightDirectionAt(k, p)), 0.0);
+        if (nl > 0.0)
+            e += lightIrradianceAt(k, p) * nl * lightVisibility(k, p);
+    }
+    return e;
 #endif
-    return unshadowed + shadowed * shadowFactor();
 }
 
 // Environment radiance arriving from world direction d, blurred to roughness (0 … 1).

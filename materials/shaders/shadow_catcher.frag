@@ -6,5 +6,5 @@ uniform float u_shadow_opacity;
 
 void main()
 {
-    gl_FragColor = vec4(0.0, 0.0, 0.0, u_shadow_opacity * (1.0 - shadowFactor()));
+    gl_FragColor = vec4(0.0, 0.0, 0.0, u_shadow_opacity * (1.0 - mappedLightsVisibility(v_world_position)));
 }

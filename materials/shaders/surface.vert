@@ -25,7 +25,7 @@ void main()
     v_world_tangent = vec4(normalize(model3 * a_tangent.xyz), a_tangent.w);
     v_uv = gl_MultiTexCoord0.xy;
 #ifdef PER_VERTEX_LIGHTING
-    diffuseLight(v_world_normal, v_light_shadowed, v_light_unshadowed);
+    diffuseLight(v_world_normal, v_world_position, v_light_shadowed, v_light_unshadowed);
 #endif
 #ifdef SHADOWS
     vec4 eye = gl_ModelViewMatrix * gl_Vertex;

@@ -37,7 +37,7 @@ inline constexpr const char* kVideoSampler = "u_video";                         
 inline constexpr const char* kLightCountUniform = "u_light_count";           // LightRig: int, lights in use
 inline constexpr const char* kLightDirectionUniform = "u_light_direction";   // LightRig: vec3[kMaxLights], world, towards the light
 inline constexpr const char* kLightIrradianceUniform = "u_light_irradiance"; // LightRig: vec3[kMaxLights], colour × ∫ L dω
-inline constexpr const char* kLightShadowedUniform = "u_light_shadowed";     // LightRig: float[kMaxLights], 1 for the shadow caster
+inline constexpr const char* kLightShadowUniform = "u_light_shadow";         // LightRig: float[kMaxLights], 1 + shadow map index, 0 none
 inline constexpr const char* kShUniform = "u_sh";                            // LightRig: vec3[kShCoefficientCount], ambient radiance
 inline constexpr const char* kShadowSoftnessUniform = "u_shadow_softness";   // LightRig: float, 0 hard … 1 soft
 inline constexpr const char* kEnvironmentMaxLodUniform = "u_environment_max_lod"; // EnvironmentProbe: float, last mip level
@@ -105,7 +105,7 @@ inline constexpr ShaderUniform kShaderUniforms[] = {
     {kLightCountUniform, "int", nullptr},
     {kLightDirectionUniform, "vec3", "LUMIS_MAX_LIGHTS"},
     {kLightIrradianceUniform, "vec3", "LUMIS_MAX_LIGHTS"},
-    {kLightShadowedUniform, "float", "LUMIS_MAX_LIGHTS"},
+    {kLightShadowUniform, "float", "LUMIS_MAX_LIGHTS"},
     {kShUniform, "vec3", "LUMIS_SH_COEFFICIENTS"},
     {kShadowSoftnessUniform, "float", nullptr},
     {kEnvironmentMaxLodUniform, "float", nullptr},

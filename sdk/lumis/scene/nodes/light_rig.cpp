@@ -1,5 +1,6 @@
 #include <lumis/scene/nodes/light_rig.hpp>
 
+#include <glm/trigonometric.hpp>
 #include <osg/NodeCallback>
 
 #include <algorithm>
@@ -28,7 +29,7 @@ LightRig::LightRig()
     count_ = new osg::Uniform(kLightCountUniform, 0);
     direction_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kLightDirectionUniform, kMaxLights);
     irradiance_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kLightIrradianceUniform, kMaxLights);
-    shadowed_ = new osg::Uniform(osg::Uniform::FLOAT, kLightShadowedUniform, kMaxLights);
+    shadowed_ = new osg::Uniform(osg::Uniform::FLOAT, kLightShadowUniform, kMaxLights);
     sh_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kShUniform, kShCoefficientCount);
     softness_ = new osg::Uniform(kShadowSoftnessUniform, 0.0f);
     for (osg::Uniform* u : {count_.get(), direction_.get(), irradiance_.get(), shadowed_.get(), sh_.get(), softness_.get()}) {
@@ -59,7 +60,13 @@ void LightRig::setEstimate(const LightEstimate& estimate, int max_lights)
     snapshot.count = static_cast<int>(std::min(estimate.lights.size(), static_cast<std::size_t>(drawn)));
     for (int i = 0; i < snapshot.count; ++i) {
         const Light& l = estimate.lights[static_cast<std::size_t>(i)];
-        snapshot.lights[static_cast<std::size_t>(i)] = {l.id, l.direction, l.irradiance_rgb, l.shadow_softness};
+        snapshot.lights[static_cast<std::size_t>(i)] = {l.id,
+                                                        l.direction,
+                                                        l.irradiance_rgb,
+                                                        l.shadow_softness,
+                                                        glm::radians(l.angular_radius_deg),
+                                                        l.placement != LightPlacement::None,
+                                                        l.position};
     }
     snapshot.ambient_sh = estimate.ambient_sh;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -124,7 +131,7 @@ void LightRig::applyPending()
     for (int k = 0; k < kMaxLights; ++k) {
         const auto ks = static_cast<std::size_t>(k);
         if (!drawn_[ks].active) {
-            drawn_[ks].id = 0;
+            drawn_[ks] = Slot{};
             sources_[ks]->setNodeMask(0);
             irradiance_->setElement(static_cast<unsigned>(k), osg::Vec3());
             shadowed_->setElement(static_cast<unsigned>(k), 0.0f);
@@ -139,6 +146,10 @@ void LightRig::applyPending()
         const auto ks = static_cast<std::size_t>(k);
         drawn_[ks].id = l.id;
         drawn_[ks].direction = l.direction;
+        drawn_[ks].irradiance_rgb = l.irradiance_rgb;
+        drawn_[ks].angular_radius_rad = l.angular_radius_rad;
+        drawn_[ks].positioned = l.positioned;
+        drawn_[ks].position = l.position;
         const osg::Vec3 irradiance = toOsg(l.irradiance_rgb);
         osg::Light* light = sources_[ks]->getLight();
         light->setPosition(osg::Vec4(toOsg(l.direction), 0.0f));
@@ -147,11 +158,12 @@ void LightRig::applyPending()
         light->setAmbient(osg::Vec4(0.0f, 0.0f, 0.0f, 1.0f));
         direction_->setElement(static_cast<unsigned>(k), toOsg(l.direction));
         irradiance_->setElement(static_cast<unsigned>(k), irradiance);
-        shadowed_->setElement(static_cast<unsigned>(k), k == main_slot_ ? 1.0f : 0.0f);
+        shadowed_->setElement(static_cast<unsigned>(k), k == main_slot_ ? 1.0f : 0.0f); // map 0: the main light's
     }
     // Lights are looped up to the highest active slot (inactive ones below it carry zero).
     count_->set(highest + 1);
     softness_->set(main_slot_ >= 0 ? static_cast<float>(snapshot.lights[0].shadow_softness) : 0.0f);
+    ambient_sh_ = snapshot.ambient_sh;
     for (unsigned k = 0; k < kShCoefficientCount; ++k)
         sh_->setElement(k, toOsg(snapshot.ambient_sh.coefficients[k]));
 }

@@ -44,6 +44,15 @@ public:
     bool slotActive(int slot) const { return drawn_[static_cast<std::size_t>(slot)].active; }
     int slotId(int slot) const { return drawn_[static_cast<std::size_t>(slot)].id; }
     glm::dvec3 slotDirection(int slot) const { return drawn_[static_cast<std::size_t>(slot)].direction; }
+    // What a slot's light is, for whoever draws its shadow (ShadowMaps): colour × ∫ L dω as seen
+    // from the panorama, its angular radius there (radians), and its position when it has one
+    // (Light::placement not None; otherwise a distant direction).
+    glm::dvec3 slotIrradiance(int slot) const { return drawn_[static_cast<std::size_t>(slot)].irradiance_rgb; }
+    double slotAngularRadius(int slot) const { return drawn_[static_cast<std::size_t>(slot)].angular_radius_rad; }
+    bool slotPositioned(int slot) const { return drawn_[static_cast<std::size_t>(slot)].positioned; }
+    glm::dvec3 slotPosition(int slot) const { return drawn_[static_cast<std::size_t>(slot)].position; }
+    // The ambient radiance SH of the last applied estimate.
+    const SphericalHarmonics& ambientSh() const { return ambient_sh_; }
     osg::LightSource* lightSource(int slot) { return sources_[static_cast<std::size_t>(slot)].get(); }
     // The slot of the strongest light: the one shadows are cast from (−1 without lights).
     int mainSlot() const { return main_slot_; }
@@ -57,6 +66,9 @@ private:
         glm::dvec3 direction{0.0, 0.0, 1.0};
         glm::dvec3 irradiance_rgb{0.0};
         double shadow_softness = 0.0;
+        double angular_radius_rad = 0.0;
+        bool positioned = false;
+        glm::dvec3 position{0.0};
     };
     // What the rig draws of one estimate: trivially copyable, so handing it over allocates nothing.
     struct Snapshot {
@@ -68,6 +80,10 @@ private:
         bool active = false;
         int id = 0;
         glm::dvec3 direction{0.0, 0.0, 1.0};
+        glm::dvec3 irradiance_rgb{0.0};
+        double angular_radius_rad = 0.0;
+        bool positioned = false;
+        glm::dvec3 position{0.0};
     };
     void assignSlots(const Snapshot& snapshot);
 
@@ -77,6 +93,7 @@ private:
     int lights_applied_ = 0;
     osg::ref_ptr<osg::Uniform> count_, direction_, irradiance_, shadowed_, sh_, softness_;
     int main_slot_ = -1;
+    SphericalHarmonics ambient_sh_;
     std::mutex mutex_;
     Snapshot pending_;
     bool has_pending_ = false;
