@@ -71,6 +71,7 @@ FramePipeline::FramePipeline(FramePipelineOptions options)
     validate(options_.detection);
     for (std::size_t k = 0; k < options_.light_pins.size(); ++k)
         validate(options_.light_pins[k], "frame pipeline: light_pins[" + std::to_string(k) + "]");
+    validate(options_.light_placement);
     for (int axis = 0; axis < 3; ++axis)
         if (!std::isfinite(options_.panorama_position[axis]))
             throw Error("frame pipeline: panorama_position must be finite, not " +
@@ -174,6 +175,10 @@ const FrameOutputs& FramePipeline::process(const Frame* panorama_frame, const Fr
         // Once per new estimate (a kept one has them already): the filter tracks the detector's
         // lights, and the user's word stands over both.
         applyLightPins(out_.estimate, options_.light_pins, options_.panorama_position);
+        // Then the real geometry gives the others a position (a pinned distance wins).
+        if (!options_.real_planes.empty() || options_.real_mesh)
+            placeLights(out_.estimate, options_.panorama_position, options_.real_planes, options_.real_mesh.get(),
+                        options_.light_placement);
     }
     if (!cube_.empty())
         out_.cube_map = &cube_;

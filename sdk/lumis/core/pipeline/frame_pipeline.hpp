@@ -10,6 +10,7 @@
 #include <lumis/core/environment/specular_prefilter.hpp>
 #include <lumis/core/lights/detect_incident_lights.hpp>
 #include <lumis/core/pipeline/frame_change.hpp>
+#include <lumis/core/pipeline/light_placement.hpp>
 #include <lumis/core/lights/light_pins.hpp>
 #include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/core/pipeline/pipeline_demand.hpp>
@@ -36,6 +37,13 @@ struct FramePipelineOptions {
     // Where the 360° camera stands (world, metres): a pin's distance places its light at
     // panorama_position + distance · direction (docs/lights.md, "Positions"). Finite.
     glm::dvec3 panorama_position{0.0};
+    // The real scene's geometry, for the lights no pin gives a distance (light_placement.hpp):
+    // each one's ray from panorama_position is cast, after the pins, against these planes (the
+    // roles of light_placement.plane_roles, inside their polygon) and this mesh, and the nearest
+    // plausible hit places it. With neither, only pinned lights have a position.
+    std::vector<Plane> real_planes;
+    std::shared_ptr<const Mesh> real_mesh;
+    LightPlacementOptions light_placement; // checked by the constructor
     CubeMapUpdateOptions cube_map = liveCubeMapOptions(); // 128² faces, changed faces only
     SpecularPrefilterOptions prefilter;
     LocalSamplerOptions local_samples;
@@ -99,7 +107,7 @@ struct FrameOutputs {
 class FramePipeline {
 public:
     // Throws lumis::Error for inconsistent options (a non-positive interval, a cube size the
-    // prefilter cannot use, a light pin out of range).
+    // prefilter cannot use, a light pin out of range, placement limits out of order).
     explicit FramePipeline(FramePipelineOptions options = {});
     ~FramePipeline();
     FramePipeline(const FramePipeline&) = delete;
