@@ -1,5 +1,6 @@
-// The live light rig: stable slots as lights move, vanished lights switched off, and a lit glTF
-// sphere rendered through the material library that follows the rig on the next frame.
+// The live light rig: stable slots as lights move, vanished lights switched off, placed lights
+// drawn at their position with their intensity, and a lit glTF sphere rendered through the
+// material library that follows the rig on the next frame.
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/core/lights/light_tracker.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
@@ -10,12 +11,15 @@
 #include "support/light_sequences.hpp"
 #include "support/synthetic_panorama.hpp"
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <osg/NodeVisitor>
 #include <osgUtil/UpdateVisitor>
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
+#include <utility>
 #include <new>
 #include <string>
 #include <cmath>
@@ -170,6 +174,90 @@ TEST(LightRig, TwoLightsThatCrossPathsKeepTheirSlots)
     }
     EXPECT_GE(frames_with_both, 18);
     EXPECT_EQ(slot_of_id.size(), 2u) << "two ids, never renumbered";
+}
+
+osg::Vec4 positionUniform(lumis::LightRig& rig, int slot)
+{
+    osg::Vec4 v;
+    rig.getStateSet()->getUniform(lumis::kLightPositionUniform)->getElement(static_cast<unsigned>(slot), v);
+    return v;
+}
+
+// A placed light (Light::placement, distance_m) is drawn at its position with its intensity
+// I = E · d², E its irradiance at the panorama d away; a directional one keeps w = 0 and E. Both
+// carry their angular radius; a slot that switches off goes back to a dark directional one.
+TEST(LightRig, PlacedLightsAreDrawnAtTheirPositionWithTheirIntensity)
+{
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    const glm::dvec3 panorama(0.3, 0.5, 0.15), direction = glm::normalize(glm::dvec3(-0.77, -0.11, 0.63));
+    lumis::Light lamp = trackedLight(4, direction, 2.5);
+    lamp.irradiance_rgb = {2.549, 0.984, 0.242};
+    lamp.angular_radius_deg = 1.89;
+    lamp.placement = lumis::LightPlacement::Pinned;
+    lamp.distance_m = 1.82;
+    lamp.position = panorama + lamp.distance_m * direction;
+    lumis::Light sun = trackedLight(5, directionFromDegrees(40, 60), 1.0);
+    sun.angular_radius_deg = 0.27;
+    lumis::LightEstimate estimate;
+    estimate.lights = {lamp, sun};
+    rig->setEstimate(estimate);
+    update(*rig);
+    const int k = rig->slotOfId(4), s = rig->slotOfId(5);
+    ASSERT_GE(k, 0);
+    ASSERT_GE(s, 0);
+
+    const osg::Vec4 p = positionUniform(*rig, k);
+    EXPECT_EQ(p.w(), 1.0f);
+    EXPECT_NEAR(p.x(), lamp.position.x, 1e-6);
+    EXPECT_NEAR(p.y(), lamp.position.y, 1e-6);
+    EXPECT_NEAR(p.z(), lamp.position.z, 1e-6);
+    osg::Vec3 e;
+    rig->getStateSet()->getUniform(lumis::kLightIrradianceUniform)->getElement(static_cast<unsigned>(k), e);
+    const double d2 = 1.82 * 1.82;
+    EXPECT_NEAR(e.x(), 2.549 * d2, 1e-5);
+    EXPECT_NEAR(e.y(), 0.984 * d2, 1e-5);
+    EXPECT_NEAR(e.z(), 0.242 * d2, 1e-5);
+    EXPECT_NEAR(rig->slotShaderIrradiance(k).x, 2.549 * d2, 1e-12);
+    // The accessors keep their meaning: E at the panorama, the radius there, the position.
+    EXPECT_TRUE(rig->slotPositioned(k));
+    EXPECT_NEAR(rig->slotIrradiance(k).x, 2.549, 1e-12);
+    EXPECT_NEAR(rig->slotAngularRadius(k), 1.89 * 3.14159265358979 / 180.0, 1e-12);
+    EXPECT_LT(glm::length(rig->slotPosition(k) - lamp.position), 1e-12);
+    float radius = 0.0f;
+    rig->getStateSet()->getUniform(lumis::kLightAngularRadiusUniform)->getElement(static_cast<unsigned>(k), radius);
+    EXPECT_NEAR(radius, 1.89 * 3.14159265358979 / 180.0, 1e-7);
+    // osgShadow sees a positioned light too.
+    EXPECT_EQ(rig->lightSource(k)->getLight()->getPosition().w(), 1.0f);
+
+    const osg::Vec4 q = positionUniform(*rig, s);
+    EXPECT_EQ(q.w(), 0.0f);
+    EXPECT_NEAR(q.z(), sun.direction.z, 1e-6); // xyz: its direction
+    rig->getStateSet()->getUniform(lumis::kLightIrradianceUniform)->getElement(static_cast<unsigned>(s), e);
+    EXPECT_NEAR(e.x(), 1.0, 1e-6);
+    EXPECT_FALSE(rig->slotPositioned(s));
+    rig->getStateSet()->getUniform(lumis::kLightAngularRadiusUniform)->getElement(static_cast<unsigned>(s), radius);
+    EXPECT_NEAR(radius, 0.27 * 3.14159265358979 / 180.0, 1e-7);
+
+    // A placement without a usable distance (0, NaN) or with a non-finite position is drawn
+    // directional with its irradiance as it is, never at a position it does not have.
+    for (const auto& broken : {std::pair{0.0, lamp.position}, std::pair{std::nan(""), lamp.position},
+                               std::pair{1.82, glm::dvec3(std::numeric_limits<double>::infinity())}}) {
+        lumis::Light l = lamp;
+        l.distance_m = broken.first;
+        l.position = broken.second;
+        estimate.lights = {l};
+        rig->setEstimate(estimate);
+        update(*rig);
+        EXPECT_EQ(positionUniform(*rig, k).w(), 0.0f) << "distance " << broken.first;
+        EXPECT_FALSE(rig->slotPositioned(k));
+        rig->getStateSet()->getUniform(lumis::kLightIrradianceUniform)->getElement(static_cast<unsigned>(k), e);
+        EXPECT_NEAR(e.x(), 2.549, 1e-6);
+    }
+    // Light 5 vanished: its slot is dark and directional again.
+    EXPECT_FALSE(rig->slotActive(s));
+    EXPECT_EQ(positionUniform(*rig, s).w(), 0.0f);
+    rig->getStateSet()->getUniform(lumis::kLightAngularRadiusUniform)->getElement(static_cast<unsigned>(s), radius);
+    EXPECT_EQ(radius, 0.0f);
 }
 
 TEST(LightRig, LitSphereFollowsTheLightOnTheNextFrame)

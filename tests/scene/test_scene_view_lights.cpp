@@ -1,14 +1,18 @@
 // Virtual lights (the document's lamps) as the light rig's lights: a directional light shines
-// along its node's −Z; a point or spot light is seen from the lit objects' centre, with
-// intensity / d² faded to 0 at its range and, for a spot, cut by its cone. They are merged into
-// the estimate strongest first, and the scene view recomputes them when a light, a move or
-// visibility changes them. No GL context (SceneView builds OSG state only).
+// along its node's −Z; a point or spot light is a positioned rig light at its node, whose
+// intensity (faded to 0 at its range and, for a spot, cut by its cone, both at the lit objects'
+// centre) the rig hands to the shaders, which light each fragment by I / d² from where the lamp
+// is (the per-fragment falloff itself: test_point_lights.cpp). They are merged into the estimate
+// strongest first, and the scene view recomputes them when a light, a move or visibility changes
+// them. No GL context (SceneView and LightRig build OSG state only).
 #include <lumis/scene/document/commands.hpp>
+#include <lumis/scene/nodes/light_rig.hpp>
 #include <lumis/scene/view/scene_view.hpp>
 #include <lumis/scene/view/virtual_lights.hpp>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <osgUtil/UpdateVisitor>
 
 #include <cmath>
 #include <string>
@@ -35,6 +39,25 @@ void expectDirection(const glm::dvec3& actual, const glm::dvec3& expected)
     EXPECT_NEAR(actual.z, expected.z, 1e-6);
 }
 
+// What the rig hands the shaders for `light`: u_light_position and u_light_irradiance of its slot.
+struct RigUniforms {
+    osg::Vec4 position;
+    osg::Vec3 irradiance;
+};
+RigUniforms drawnBy(const lumis::Light& light)
+{
+    osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
+    lumis::LightEstimate estimate;
+    estimate.lights = {light};
+    rig->setEstimate(estimate);
+    osgUtil::UpdateVisitor update;
+    rig->accept(update);
+    RigUniforms u;
+    rig->getStateSet()->getUniform(lumis::kLightPositionUniform)->getElement(0, u.position);
+    rig->getStateSet()->getUniform(lumis::kLightIrradianceUniform)->getElement(0, u.irradiance);
+    return u;
+}
+
 TEST(VirtualLights, ADirectionalLightShinesAlongItsMinusZ)
 {
     lumis::VirtualLightPose pose;
@@ -49,6 +72,8 @@ TEST(VirtualLights, ADirectionalLightShinesAlongItsMinusZ)
     EXPECT_NEAR(l->color.z, 0.25, 1e-12);
     EXPECT_EQ(l->id, lumis::kVirtualLightIdBase + 7);
     EXPECT_GT(l->irradiance, 0.0);
+    EXPECT_EQ(l->placement, lumis::LightPlacement::None);
+    EXPECT_EQ(drawnBy(*l).position.w(), 0.0f);
 }
 
 TEST(VirtualLights, APointLightFallsWithTheSquareOfTheDistanceAndEndsAtItsRange)
@@ -61,6 +86,15 @@ TEST(VirtualLights, APointLightFallsWithTheSquareOfTheDistanceAndEndsAtItsRange)
     ASSERT_TRUE(near.has_value());
     expectDirection(near->direction, {0.0, 0.0, 1.0});
     EXPECT_NEAR(near->irradiance_rgb.x, 4.0 / 4.0, 1e-6); // the range window is ~1 at 2 m of 100
+    // Positioned at the lamp: the rig gives the shaders the lamp's intensity there, and they
+    // divide by each fragment's own d².
+    EXPECT_EQ(near->placement, lumis::LightPlacement::Pinned);
+    EXPECT_NEAR(near->distance_m, 2.0, 1e-12);
+    EXPECT_LT(glm::length(near->position - pose.position), 1e-12);
+    const RigUniforms drawn = drawnBy(*near);
+    EXPECT_EQ(drawn.position, osg::Vec4(0.0f, 0.0f, 2.0f, 1.0f));
+    EXPECT_NEAR(drawn.irradiance.x(), 4.0 * std::pow(1.0 - std::pow(0.02, 4.0), 2.0), 1e-5);
+    EXPECT_NEAR(drawn.irradiance.z(), 1.0 * std::pow(1.0 - std::pow(0.02, 4.0), 2.0), 1e-5); // colour 0.25
     pose.position = {0.0, 4.0, 0.0};
     const auto far = lumis::rigLight(point, pose, glm::dvec3(0.0), 1);
     ASSERT_TRUE(far.has_value());
@@ -79,6 +113,10 @@ TEST(VirtualLights, APointLightFallsWithTheSquareOfTheDistanceAndEndsAtItsRange)
     const auto inside = lumis::rigLight(point, pose, glm::dvec3(0.0), 1);
     ASSERT_TRUE(inside.has_value());
     EXPECT_NEAR(inside->irradiance_rgb.x, 4.0 / (lumis::kMinVirtualLightDistance * lumis::kMinVirtualLightDistance), 1e-3);
+    // Its intensity is still the lamp's: the clamp is the shaders' (kMinLightDistanceMm), taken
+    // at the distance irradiance_rgb was measured at.
+    EXPECT_NEAR(inside->distance_m, lumis::kMinVirtualLightDistance, 1e-12);
+    EXPECT_NEAR(drawnBy(*inside).irradiance.x(), 4.0, 1e-5);
 }
 
 TEST(VirtualLights, ASpotLightsOnlyWhatIsInsideItsCone)
@@ -99,6 +137,11 @@ TEST(VirtualLights, ASpotLightsOnlyWhatIsInsideItsCone)
     const auto dim = lumis::rigLight(spot, pose, edge, 1);
     ASSERT_TRUE(dim.has_value());
     EXPECT_LT(dim->irradiance_rgb.x, on_axis->irradiance_rgb.x * 0.9);
+    // The cone is taken at the lit centre and folded into the intensity the fragments get: on
+    // the axis the whole intensity, on the edge the same fraction as the centre's irradiance.
+    EXPECT_EQ(on_axis->placement, lumis::LightPlacement::Pinned);
+    EXPECT_NEAR(drawnBy(*on_axis).irradiance.x(), std::pow(1.0 - std::pow(2.0 / spot.range, 4.0), 2.0), 1e-5); // 1 · the range window
+    EXPECT_NEAR(drawnBy(*dim).irradiance.x(), dim->irradiance_rgb.x * glm::dot(edge - pose.position, edge - pose.position), 1e-5);
 }
 
 TEST(VirtualLights, SwitchedOffOrBlackGivesNothing)
@@ -175,6 +218,8 @@ TEST(SceneView, VirtualLightsFollowTheDocument)
     ASSERT_EQ(view.virtualLights().size(), 1u);
     expectDirection(view.virtualLights()[0].direction, {0.0, 0.0, 1.0});
     EXPECT_NEAR(view.virtualLights()[0].irradiance_rgb.x, 2.0 * std::pow(1.0 - 1e-4, 2.0), 1e-3);
+    EXPECT_EQ(view.virtualLights()[0].placement, lumis::LightPlacement::Pinned);
+    EXPECT_NEAR(view.virtualLights()[0].position.z, 1.15, 1e-6); // where the lamp is, in the world
     // Hidden (its holder hidden): no light. Shown again: back.
     stack.execute(std::make_unique<lumis::SetVisible>(holder_id, false));
     EXPECT_TRUE(view.virtualLights().empty());

@@ -10,6 +10,10 @@ namespace lumis {
 // ---- Limits (GLSL: the LUMIS_* name of kShaderConstants below)
 inline constexpr int kMaxLights = 8;            // LUMIS_MAX_LIGHTS: the u_light_* arrays, LightRig's slots
 inline constexpr int kShCoefficientCount = 9;   // LUMIS_SH_COEFFICIENTS: u_sh, order-2 SH (docs/environment.md order)
+// LUMIS_MIN_LIGHT_DISTANCE_MM: lights.glsl's near clamp, in millimetres (the #defines are integers):
+// a point nearer a positioned light than this is lit as if at this distance, so 1/d² stays finite
+// as a surface passes through a lamp.
+inline constexpr int kMinLightDistanceMm = 100;
 
 // ---- Vertex attributes OSG has no fixed slot for (position, normal, colour and uv have theirs)
 inline constexpr unsigned kTangentAttribute = 6;                  // vec4: xyz tangent, w handedness (±1)
@@ -37,6 +41,9 @@ inline constexpr const char* kVideoSampler = "u_video";                         
 inline constexpr const char* kLightCountUniform = "u_light_count";           // LightRig: int, lights in use
 inline constexpr const char* kLightDirectionUniform = "u_light_direction";   // LightRig: vec3[kMaxLights], world, towards the light
 inline constexpr const char* kLightIrradianceUniform = "u_light_irradiance"; // LightRig: vec3[kMaxLights], colour × ∫ L dω
+                                                                            //   (a positioned light: its intensity I, E at 1 m)
+inline constexpr const char* kLightPositionUniform = "u_light_position";     // LightRig: vec4[kMaxLights], world: w 1 a light at xyz, w 0 directional
+inline constexpr const char* kLightAngularRadiusUniform = "u_light_angular_radius"; // LightRig: float[kMaxLights], radians, seen from the panorama
 inline constexpr const char* kLightShadowUniform = "u_light_shadow";         // LightRig: float[kMaxLights], 1 + shadow map index, 0 none
 inline constexpr const char* kShUniform = "u_sh";                            // LightRig: vec3[kShCoefficientCount], ambient radiance
 inline constexpr const char* kShadowSoftnessUniform = "u_shadow_softness";   // LightRig: float, 0 hard … 1 soft
@@ -63,6 +70,7 @@ inline constexpr ShaderConstant kShaderConstants[] = {
     {"LUMIS_MAX_LIGHTS", kMaxLights, true},
     {"LUMIS_SH_COEFFICIENTS", kShCoefficientCount, true},
     {"LUMIS_SHADOW_TEXTURE_UNIT", static_cast<int>(kShadowMapTextureUnit), false},
+    {"LUMIS_MIN_LIGHT_DISTANCE_MM", kMinLightDistanceMm, false},
 };
 
 struct ShaderAttribute {
@@ -105,6 +113,8 @@ inline constexpr ShaderUniform kShaderUniforms[] = {
     {kLightCountUniform, "int", nullptr},
     {kLightDirectionUniform, "vec3", "LUMIS_MAX_LIGHTS"},
     {kLightIrradianceUniform, "vec3", "LUMIS_MAX_LIGHTS"},
+    {kLightPositionUniform, "vec4", "LUMIS_MAX_LIGHTS"},
+    {kLightAngularRadiusUniform, "float", "LUMIS_MAX_LIGHTS"},
     {kLightShadowUniform, "float", "LUMIS_MAX_LIGHTS"},
     {kShUniform, "vec3", "LUMIS_SH_COEFFICIENTS"},
     {kShadowSoftnessUniform, "float", nullptr},

@@ -4,6 +4,7 @@
 #include <osg/NodeCallback>
 
 #include <algorithm>
+#include <cmath>
 
 namespace lumis {
 namespace {
@@ -20,6 +21,15 @@ public:
 
 osg::Vec3 toOsg(const glm::dvec3& v) { return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)}; }
 
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// The light is drawn at its position only when that position means something: a placement, a
+// distance the irradiance can be carried back over, and finite numbers.
+bool drawnPositioned(const Light& l)
+{
+    return l.placement != LightPlacement::None && std::isfinite(l.distance_m) && l.distance_m > 0.0 && finite(l.position);
+}
+
 } // namespace
 
 LightRig::LightRig()
@@ -32,7 +42,10 @@ LightRig::LightRig()
     shadowed_ = new osg::Uniform(osg::Uniform::FLOAT, kLightShadowUniform, kMaxLights);
     sh_ = new osg::Uniform(osg::Uniform::FLOAT_VEC3, kShUniform, kShCoefficientCount);
     softness_ = new osg::Uniform(kShadowSoftnessUniform, 0.0f);
-    for (osg::Uniform* u : {count_.get(), direction_.get(), irradiance_.get(), shadowed_.get(), sh_.get(), softness_.get()}) {
+    position_ = new osg::Uniform(osg::Uniform::FLOAT_VEC4, kLightPositionUniform, kMaxLights);
+    angular_radius_ = new osg::Uniform(osg::Uniform::FLOAT, kLightAngularRadiusUniform, kMaxLights);
+    for (osg::Uniform* u : {count_.get(), direction_.get(), irradiance_.get(), shadowed_.get(), sh_.get(), softness_.get(),
+                            position_.get(), angular_radius_.get()}) {
         u->setDataVariance(osg::Object::DYNAMIC);
         state->addUniform(u);
     }
@@ -47,6 +60,8 @@ LightRig::LightRig()
         direction_->setElement(static_cast<unsigned>(k), osg::Vec3(0.0f, 0.0f, 1.0f));
         irradiance_->setElement(static_cast<unsigned>(k), osg::Vec3());
         shadowed_->setElement(static_cast<unsigned>(k), 0.0f);
+        position_->setElement(static_cast<unsigned>(k), osg::Vec4(0.0f, 0.0f, 1.0f, 0.0f));
+        angular_radius_->setElement(static_cast<unsigned>(k), 0.0f);
     }
     for (unsigned k = 0; k < kShCoefficientCount; ++k)
         sh_->setElement(k, osg::Vec3());
@@ -65,8 +80,9 @@ void LightRig::setEstimate(const LightEstimate& estimate, int max_lights)
                                                         l.irradiance_rgb,
                                                         l.shadow_softness,
                                                         glm::radians(l.angular_radius_deg),
-                                                        l.placement != LightPlacement::None,
-                                                        l.position};
+                                                        drawnPositioned(l),
+                                                        l.position,
+                                                        l.distance_m};
     }
     snapshot.ambient_sh = estimate.ambient_sh;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -135,6 +151,8 @@ void LightRig::applyPending()
             sources_[ks]->setNodeMask(0);
             irradiance_->setElement(static_cast<unsigned>(k), osg::Vec3());
             shadowed_->setElement(static_cast<unsigned>(k), 0.0f);
+            position_->setElement(static_cast<unsigned>(k), osg::Vec4(0.0f, 0.0f, 1.0f, 0.0f));
+            angular_radius_->setElement(static_cast<unsigned>(k), 0.0f);
             continue;
         }
         highest = k;
@@ -150,14 +168,19 @@ void LightRig::applyPending()
         drawn_[ks].angular_radius_rad = l.angular_radius_rad;
         drawn_[ks].positioned = l.positioned;
         drawn_[ks].position = l.position;
-        const osg::Vec3 irradiance = toOsg(l.irradiance_rgb);
+        // A positioned light's shaders divide by |x − p|²: they get E at distance_m times distance_m².
+        drawn_[ks].shader_irradiance_rgb = l.positioned ? l.irradiance_rgb * (l.distance_m * l.distance_m) : l.irradiance_rgb;
+        const osg::Vec3 irradiance = toOsg(drawn_[ks].shader_irradiance_rgb);
+        const osg::Vec4 position = l.positioned ? osg::Vec4(toOsg(l.position), 1.0f) : osg::Vec4(toOsg(l.direction), 0.0f);
         osg::Light* light = sources_[ks]->getLight();
-        light->setPosition(osg::Vec4(toOsg(l.direction), 0.0f));
+        light->setPosition(position); // w = 1: osgShadow draws a positioned light's map in perspective
         light->setDiffuse(osg::Vec4(irradiance, 1.0f));
         light->setSpecular(osg::Vec4(irradiance, 1.0f));
         light->setAmbient(osg::Vec4(0.0f, 0.0f, 0.0f, 1.0f));
         direction_->setElement(static_cast<unsigned>(k), toOsg(l.direction));
         irradiance_->setElement(static_cast<unsigned>(k), irradiance);
+        position_->setElement(static_cast<unsigned>(k), position);
+        angular_radius_->setElement(static_cast<unsigned>(k), static_cast<float>(l.angular_radius_rad));
         shadowed_->setElement(static_cast<unsigned>(k), k == main_slot_ ? 1.0f : 0.0f); // map 0: the main light's
     }
     // Lights are looped up to the highest active slot (inactive ones below it carry zero).

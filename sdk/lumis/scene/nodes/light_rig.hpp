@@ -1,6 +1,6 @@
 #pragma once
-// The estimated lights as a live OSG node: one directional osg::LightSource per light slot plus
-// the uniforms the material library reads (u_light_*, u_sh: shader_interface.hpp).
+// The estimated lights as a live OSG node: one osg::LightSource per light slot plus the uniforms
+// the material library reads (u_light_*, u_sh: shader_interface.hpp).
 // setEstimate() may be called from any thread; the rig applies the latest estimate in its update
 // traversal.
 //
@@ -10,6 +10,15 @@
 // Lights without an id (0: a one-shot detection) take free slots in order. Only the
 // kMaxLights strongest lights are drawn. Nothing is allocated per estimate: the rig keeps a
 // fixed-size copy of what it draws, not the estimate.
+//
+// A light with a position (Light::placement not None, a distance_m > 0 and a finite position) is
+// drawn as a point light at Light::position: u_light_position = (position, 1) and
+// u_light_irradiance its intensity I = irradiance_rgb · distance_m², the irradiance at 1 m, so
+// that the shaders' E(p) = I / |position − p|² (lights.glsl) gives back irradiance_rgb at
+// distance_m from it, i.e. at the panorama's position (for a virtual lamp: at the lit centre, see
+// virtual_lights.hpp). Every other light is directional: u_light_position = (direction, 0) and
+// u_light_irradiance = irradiance_rgb. u_light_angular_radius is the light's radius as seen from
+// the panorama (radians), for both kinds.
 #include <lumis/core/environment/spherical_harmonics.hpp>
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
@@ -46,11 +55,14 @@ public:
     glm::dvec3 slotDirection(int slot) const { return drawn_[static_cast<std::size_t>(slot)].direction; }
     // What a slot's light is, for whoever draws its shadow (ShadowMaps): colour × ∫ L dω as seen
     // from the panorama, its angular radius there (radians), and its position when it has one
-    // (Light::placement not None; otherwise a distant direction).
+    // (Light::placement not None, with a distance: see above; otherwise a distant direction).
     glm::dvec3 slotIrradiance(int slot) const { return drawn_[static_cast<std::size_t>(slot)].irradiance_rgb; }
     double slotAngularRadius(int slot) const { return drawn_[static_cast<std::size_t>(slot)].angular_radius_rad; }
     bool slotPositioned(int slot) const { return drawn_[static_cast<std::size_t>(slot)].positioned; }
     glm::dvec3 slotPosition(int slot) const { return drawn_[static_cast<std::size_t>(slot)].position; }
+    // What u_light_irradiance holds for the slot: a positioned light's intensity I = E · d² (the
+    // irradiance at 1 m), a directional light's irradiance E.
+    glm::dvec3 slotShaderIrradiance(int slot) const { return drawn_[static_cast<std::size_t>(slot)].shader_irradiance_rgb; }
     // The ambient radiance SH of the last applied estimate.
     const SphericalHarmonics& ambientSh() const { return ambient_sh_; }
     osg::LightSource* lightSource(int slot) { return sources_[static_cast<std::size_t>(slot)].get(); }
@@ -69,6 +81,7 @@ private:
         double angular_radius_rad = 0.0;
         bool positioned = false;
         glm::dvec3 position{0.0};
+        double distance_m = 0.0; // where irradiance_rgb was measured, from `position`
     };
     // What the rig draws of one estimate: trivially copyable, so handing it over allocates nothing.
     struct Snapshot {
@@ -84,6 +97,7 @@ private:
         double angular_radius_rad = 0.0;
         bool positioned = false;
         glm::dvec3 position{0.0};
+        glm::dvec3 shader_irradiance_rgb{0.0};
     };
     void assignSlots(const Snapshot& snapshot);
 
@@ -92,6 +106,7 @@ private:
     std::array<int, kMaxLights> slot_of_light_{}; // per light of the last applied snapshot
     int lights_applied_ = 0;
     osg::ref_ptr<osg::Uniform> count_, direction_, irradiance_, shadowed_, sh_, softness_;
+    osg::ref_ptr<osg::Uniform> position_, angular_radius_;
     int main_slot_ = -1;
     SphericalHarmonics ambient_sh_;
     std::mutex mutex_;

@@ -44,14 +44,15 @@ std::optional<Light> rigLight(const VirtualLightComponent& light, const VirtualL
         return std::nullopt;
     glm::dvec3 towards_light;
     double scale = 1.0;
+    double distance = 0.0; // from the lit centre, clamped as the shaders clamp it
     if (light.kind == VirtualLightKind::Directional) {
         towards_light = -pose.forward;
     } else {
         const glm::dvec3 offset = pose.position - lit_centre;
         const double length = glm::length(offset);
         towards_light = length > 0.0 ? offset / length : -pose.forward;
-        const double d = std::max(length, kMinVirtualLightDistance);
-        scale = rangeWindow(length, light.range) / (d * d);
+        distance = std::max(length, kMinVirtualLightDistance);
+        scale = rangeWindow(length, light.range) / (distance * distance);
         if (light.kind == VirtualLightKind::Spot) {
             // The centre's angle from the spot's axis against the cone's half-angle.
             const double cos_angle = glm::dot(pose.forward, -towards_light);
@@ -73,6 +74,11 @@ std::optional<Light> rigLight(const VirtualLightComponent& light, const VirtualL
     l.irradiance_rgb = irradiance;
     l.irradiance = luminance(irradiance);
     l.shadow_softness = 0.0; // a lamp of no size: hard shadows
+    if (light.kind != VirtualLightKind::Directional) {
+        l.placement = LightPlacement::Pinned;
+        l.distance_m = distance;
+        l.position = pose.position;
+    }
     return l;
 }
 

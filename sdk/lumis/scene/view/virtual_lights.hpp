@@ -1,12 +1,18 @@
 #pragma once
 // A document's virtual lights (VirtualLightComponent: the lamp the room does not have) as lights
-// of the light rig (docs/rendering.md, "The scene view"). The rig draws directional lights with
-// an irradiance, so a point or spot light is approximated as seen from the centre of the lit
-// objects: its direction from there, its irradiance there (intensity / d², faded to 0 at its
-// range, and for a spot cut by its cone). Merged into the estimate's lights, strongest first, the
-// strongest of all casts the shadow (LightRig, makeShadowedScene).
+// of the light rig (docs/rendering.md, "The scene view"). A directional light shines along its
+// node's −Z. A point or spot light is a positioned rig light at its node's origin (placement
+// Pinned: the user put it there): the shaders light every fragment by intensity / |x − p|² from
+// the lamp's direction at p (lights.glsl). What the rig has no uniform for is taken at the centre
+// of the lit objects and folded into that intensity: the range window (1 − (d/r)⁴)², and a spot's
+// cone. So a spot lights all or nothing of the objects, by where their centre is, and a lamp
+// fades out by its distance to that centre. The Light's direction, irradiance_rgb and distance_m
+// are as seen from the lit centre (E there = intensity · window · cone / d²), which is what
+// orders the lights and what LightRig carries back to I = E · d². Merged into the estimate's
+// lights, strongest first, the strongest of all casts the shadow (LightRig, makeShadowedScene).
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/scene/document/scene_document.hpp>
+#include <lumis/scene/materials/shader_interface.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -19,8 +25,9 @@ namespace lumis {
 // it moves. The LightTracker's ids count up from 1 and stay far below.
 inline constexpr int kVirtualLightIdBase = 1 << 30;
 // Closer than this to the lit centre a point or spot light is taken at this distance (1/d² would
-// otherwise blow up as a lamp passes through the objects).
-inline constexpr double kMinVirtualLightDistance = 0.1; // metres
+// otherwise blow up as a lamp passes through the objects): the shaders' near clamp
+// (kMinLightDistanceMm), so the centre's irradiance is what the fragments there receive.
+inline constexpr double kMinVirtualLightDistance = kMinLightDistanceMm / 1000.0; // metres
 
 // Where a virtual light is, in the world: the node's origin and its −Z axis (unit).
 struct VirtualLightPose {
