@@ -223,6 +223,8 @@ TEST(LightRig, PlacedLightsAreDrawnAtTheirPositionWithTheirIntensity)
     EXPECT_NEAR(rig->slotIrradiance(k).x, 2.549, 1e-12);
     EXPECT_NEAR(rig->slotAngularRadius(k), 1.89 * 3.14159265358979 / 180.0, 1e-12);
     EXPECT_LT(glm::length(rig->slotPosition(k) - lamp.position), 1e-12);
+    EXPECT_NEAR(rig->slotDistance(k), 1.82, 1e-12);
+    EXPECT_EQ(rig->slotDistance(s), 0.0);
     float radius = 0.0f;
     rig->getStateSet()->getUniform(lumis::kLightAngularRadiusUniform)->getElement(static_cast<unsigned>(k), radius);
     EXPECT_NEAR(radius, 1.89 * 3.14159265358979 / 180.0, 1e-7);

@@ -168,6 +168,7 @@ void LightRig::applyPending()
         drawn_[ks].angular_radius_rad = l.angular_radius_rad;
         drawn_[ks].positioned = l.positioned;
         drawn_[ks].position = l.position;
+        drawn_[ks].distance_m = l.positioned ? l.distance_m : 0.0;
         // A positioned light's shaders divide by |x − p|²: they get E at distance_m times distance_m².
         drawn_[ks].shader_irradiance_rgb = l.positioned ? l.irradiance_rgb * (l.distance_m * l.distance_m) : l.irradiance_rgb;
         const osg::Vec3 irradiance = toOsg(drawn_[ks].shader_irradiance_rgb);

@@ -60,6 +60,10 @@ public:
     double slotAngularRadius(int slot) const { return drawn_[static_cast<std::size_t>(slot)].angular_radius_rad; }
     bool slotPositioned(int slot) const { return drawn_[static_cast<std::size_t>(slot)].positioned; }
     glm::dvec3 slotPosition(int slot) const { return drawn_[static_cast<std::size_t>(slot)].position; }
+    // How far from a positioned light its slotIrradiance was measured (Light::distance_m: the
+    // panorama's distance, the lit centre's for a virtual lamp), 0 for a directional one. The
+    // light's own radius is slotDistance · tan(slotAngularRadius).
+    double slotDistance(int slot) const { return drawn_[static_cast<std::size_t>(slot)].distance_m; }
     // What u_light_irradiance holds for the slot: a positioned light's intensity I = E · d² (the
     // irradiance at 1 m), a directional light's irradiance E.
     glm::dvec3 slotShaderIrradiance(int slot) const { return drawn_[static_cast<std::size_t>(slot)].shader_irradiance_rgb; }
@@ -98,6 +102,7 @@ private:
         bool positioned = false;
         glm::dvec3 position{0.0};
         glm::dvec3 shader_irradiance_rgb{0.0};
+        double distance_m = 0.0;
     };
     void assignSlots(const Snapshot& snapshot);
 
