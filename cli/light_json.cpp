@@ -22,6 +22,11 @@ nlohmann::json lightJson(const Light& l)
         {"angular_radius_deg", l.angular_radius_deg},
         {"shadow_softness", l.shadow_softness},
         {"saturated", l.saturated},
+        // Where the light is (docs/lights.md, "Positions"): null position for a direction only.
+        {"placement", toString(l.placement)},
+        {"distance_m", l.distance_m},
+        {"position", l.placement == LightPlacement::None ? nlohmann::json(nullptr)
+                                                         : nlohmann::json{l.position.x, l.position.y, l.position.z}},
     };
     if (l.polarization.measured)
         j["polarization"] = {{"dolp", l.polarization.dolp},

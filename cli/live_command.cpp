@@ -212,6 +212,7 @@ int runLive(const LiveArguments& a)
         scene_frame = settings.frame.empty() ? std::string() : document->resolvePath(settings.frame);
         scene_panorama = settings.panorama.empty() ? std::string() : document->resolvePath(settings.panorama);
         applyEstimateSettings(settings.estimate, options);
+        options.panorama_position = panoramaPositionOf(settings); // where pinned distances start
         scene = std::make_unique<LiveArScene>(*document, a.render_width, a.render_height);
         demand = scene->demand(tracked);
         if (ar_location.empty() && !scene_frame.empty())

@@ -62,6 +62,19 @@ void addSceneInputs(OutputPlan& plan, const SceneDocument& scene)
             plan.addInput(it->path().string(), "the material file");
 }
 
+// "azimuth -98.13°, elevation 39.11°, pinned at 1.823 m, at (-1.100, 0.300, 1.300) m", or
+// "…, directional" for a light without a position.
+std::string placementText(const Light& l)
+{
+    char text[192];
+    if (l.placement == LightPlacement::None)
+        std::snprintf(text, sizeof text, "azimuth %.2f°, elevation %.2f°, directional", l.azimuth_deg, l.elevation_deg);
+    else
+        std::snprintf(text, sizeof text, "azimuth %.2f°, elevation %.2f°, %s at %.3f m, at (%.3f, %.3f, %.3f) m", l.azimuth_deg,
+                      l.elevation_deg, toString(l.placement), l.distance_m, l.position.x, l.position.y, l.position.z);
+    return text;
+}
+
 int runRender(const RenderArguments& a)
 {
     const std::string& scene_path = a.scene_path;
@@ -110,6 +123,8 @@ int runRender(const RenderArguments& a)
     std::printf("%s (%dx%d), %zu light(s); estimate %.1f ms, environment %.1f ms, draw %.1f ms, composite %.1f ms\n%s\n",
                 out.c_str(), result.composite.cols, result.composite.rows, result.estimate.lights.size(), t.estimate_ms,
                 t.environment_ms, t.draw_ms, t.composite_ms, estimate_file.c_str());
+    for (std::size_t k = 0; k < result.estimate.lights.size(); ++k)
+        std::printf("  light %zu: %s\n", k + 1, placementText(result.estimate.lights[k]).c_str());
     return 0;
 }
 

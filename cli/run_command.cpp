@@ -119,6 +119,13 @@ int runRun(const RunArguments& a)
     if (live && settings.camera.fx > 0.0)
         options.registered_camera = settings.camera; // local samples of a rendered frame are cut with it
     applyEstimateSettings(settings.estimate, options);
+    // Lights get positions: a pinned distance from where the 360° camera stood, the others where
+    // their rays meet the real geometry the scripts see (the catcher floor is not a ceiling).
+    options.panorama_position = panoramaPositionOf(settings);
+    for (const TrackedPlane& plane : scenePlanes(document, mesh ? &*mesh : nullptr))
+        options.real_planes.push_back(plane.plane);
+    if (mesh)
+        options.real_mesh = std::make_shared<const Mesh>(*mesh);
     FramePipeline pipeline(options);
     std::unique_ptr<FrameSource> video = live ? openFrameSource(a.pano_video) : nullptr;
     if (video)

@@ -2,7 +2,8 @@
 // pinned ones in cyan with a square), the rejected candidates (with their reasons; suppressed
 // ones in red) drawn on it — a click on a light selects its row —, the detection parameters
 // (threshold, minimum power, working width, each with "reset"), the per-light values with pin /
-// unpin / suppress, the selected pinned light's values, and the rejected candidates with promote.
+// unpin / suppress, the selected pinned light's values (its distance typed in metres), and the
+// rejected candidates with promote.
 // Every edit is a SetSettings command (editor/core/light_pin_edit.hpp); a slider drag is one
 // undo step, and the viewport estimates again as the slider moves.
 #include "panels.hpp"
@@ -192,7 +193,7 @@ void drawDetectionParameters(EditorState& state, LightPinEdit& edit)
     ImGui::PopItemWidth();
 }
 
-// A pinned light's values: direction, colour, irradiance and size, edited live.
+// A pinned light's values: direction, colour, irradiance and size, edited live, and its distance.
 void drawPinEditor(EditorState& state, LightPinEdit& edit, std::size_t index, LightPin pin)
 {
     ImGui::PushItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
@@ -215,6 +216,13 @@ void drawPinEditor(EditorState& state, LightPinEdit& edit, std::size_t index, Li
     const bool resized = ImGui::SliderFloat("radius (deg)", &radius, 0.05f, 45.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
     pin.angular_radius_deg = radius;
     edited(state, edit, resized, apply);
+    // Typed, not dragged: one undo step when the field is left; 0 = a direction only.
+    double distance = pin.distance_m.value_or(0.0);
+    ImGui::InputDouble("distance (m)", &distance, 0.0, 0.0, "%.3f");
+    if (ImGui::IsItemDeactivatedAfterEdit())
+        attempt(state, [&] { edit.setPinDistance(index, distance); });
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("metres from the 360° camera (settings.panorama_position) to the lamp; 0 = a direction only");
     ImGui::PopItemWidth();
 }
 

@@ -185,4 +185,21 @@ void LightPinEdit::setPinValues(std::size_t index, const LightPin& values)
     run(std::move(settings));
 }
 
+void LightPinEdit::setPinDistance(std::size_t index, std::optional<double> distance_m)
+{
+    SceneSettings settings = document_.settings();
+    std::vector<LightPin>& pins = settings.estimate.light_pins;
+    if (index >= pins.size())
+        throw Error("no light pin " + std::to_string(index) + " to place (the scene has " + std::to_string(pins.size()) + ")");
+    if (pins[index].suppress)
+        throw Error("light pin " + std::to_string(index) + " suppresses a detection: it holds no light to place");
+    LightPin pin = pins[index];
+    pin.distance_m = distance_m && *distance_m == 0.0 ? std::nullopt : distance_m; // 0: the field's "none"
+    validate(pin, "light pin " + std::to_string(index));
+    if (pin == pins[index])
+        return; // nothing to undo
+    pins[index] = pin;
+    run(std::move(settings));
+}
+
 } // namespace lumis::editor

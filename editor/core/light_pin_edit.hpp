@@ -1,6 +1,7 @@
 #pragma once
 // The light panel's edits of the document's estimate settings: the detection parameters
-// (threshold, minimum power, working width) and the user's light pins (light_pins.hpp). Every
+// (threshold, minimum power, working width) and the user's light pins (light_pins.hpp), with
+// their distances (docs/lights.md, "Positions"). Every
 // edit is a SetSettings command; beginEdit() … endEdit() around a slider drag makes the drag one
 // undo step (SetSettings commands merge inside a gesture).
 #include <lumis/core/lights/light_pins.hpp>
@@ -65,6 +66,11 @@ public:
     // The pin's held values (direction, colour, irradiance, size; its match direction and suppress
     // flag are kept). Throws lumis::Error naming the field for a value out of range.
     void setPinValues(std::size_t index, const LightPin& values);
+    // The pin's distance from the panorama's position (LightPin::distance_m), metres: 0 or
+    // nullopt takes it away (the light is a direction only). Throws lumis::Error naming the pin
+    // and distance_m, the document unchanged, for a value that is not finite, negative or beyond
+    // kMaxLightDistance; and for an index out of range or a suppressing pin (it holds no light).
+    void setPinDistance(std::size_t index, std::optional<double> distance_m);
 
 private:
     std::size_t addPin(const LightPin& pin);

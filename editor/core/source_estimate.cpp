@@ -133,6 +133,17 @@ void SourceEstimate::load(const SceneDocument& document)
             // One frame has nothing to filter; a playing source gets the document's filter.
             options.filter_lights = panorama_->plays();
             applyEstimateSettings(settings.estimate, options);
+            options.panorama_position = panoramaPositionOf(settings); // where pinned distances start
+            const RealGeometry& geometry = real_geometry_.update(document);
+            if (real_geometry_.loads() != real_geometry_loads_) { // the mesh is shared, not copied per load
+                real_geometry_loads_ = real_geometry_.loads();
+                real_planes_.clear();
+                for (const TrackedPlane& plane : geometry.planes)
+                    real_planes_.push_back(plane.plane);
+                real_mesh_ = geometry.mesh ? std::make_shared<const Mesh>(*geometry.mesh) : nullptr;
+            }
+            options.real_planes = real_planes_; // unpinned lights: where their rays meet a ceiling or the mesh
+            options.real_mesh = real_mesh_;
             options.dual_fisheye = dual_fisheye_;
             pipeline_ = std::make_unique<FramePipeline>(options);
         } catch (const Error& e) {

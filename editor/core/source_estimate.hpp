@@ -3,11 +3,13 @@
 // (settings.frame) and its 360° source (settings.panorama, stitched from two fisheyes when
 // settings.panorama_calibration names a dual-fisheye calibration) played as SourceStreams
 // (stills, recordings, V4L2 cameras), through one FramePipeline with the still frame's options
-// (the AR camera registered where the scene puts it, the document's estimate settings). A still
+// (the AR camera registered where the scene puts it, the document's estimate settings, the 360°
+// camera's position and the real geometry for light positions). A still
 // 360° source gives one pipeline run, as renderArScene does; a playing one runs the pipeline on
 // each new frame (with the document's light filter, which a still has no use for). The
 // pipeline runs again when the materials read more (a material that samples the environment
 // adds the cube map).
+#include <editor/core/real_geometry.hpp>
 #include <editor/core/source_stream.hpp>
 
 #include <lumis/core/capture/dual_fisheye.hpp>
@@ -19,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace lumis::editor {
 
@@ -69,6 +72,12 @@ private:
     void refreshError();
 
     std::unique_ptr<FramePipeline> pipeline_;
+    // The real geometry unpinned lights are placed on (its planes and mesh as pipeline options),
+    // read again only when the scene's real_mesh or catcher changes.
+    RealGeometryCache real_geometry_;
+    int real_geometry_loads_ = -1;
+    std::vector<Plane> real_planes_;
+    std::shared_ptr<const Mesh> real_mesh_;
     std::unique_ptr<SourceStream> frame_, panorama_;
     std::string calibration_location_; // of dual_fisheye_, resolved
     std::optional<DualFisheyeCalibration> dual_fisheye_;

@@ -72,6 +72,8 @@ ArScene loadArScene(const std::string& path, const std::string& default_material
     scene.catcher_size = settings.catcher_size;
     scene.catcher_albedo = settings.catcher_albedo.rgb;
     scene.materials = document.materialsFolder();
+    scene.panorama_position = settings.panorama_position;
+    scene.estimate = settings.estimate;
     for (const NodeId id : document.roots()) {
         const Node& n = *document.node(id);
         SceneObject object;

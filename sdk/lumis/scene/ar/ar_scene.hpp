@@ -4,12 +4,14 @@
 // (live/live_ar_scene.hpp) builds the graph from one; renderArScene (live/still_frame.hpp)
 // renders one frame of it.
 #include <lumis/core/spatial/pinhole_camera.hpp>
+#include <lumis/scene/document/scene_document.hpp>
 
 #include <glm/vec3.hpp>
 
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,10 @@ struct ArScene {
     glm::dvec3 catcher_albedo{0.5};     // its reflectance, for differential rendering
     std::vector<SceneObject> objects;
     std::string materials;              // material folder (default: the SDK's materials/)
+    // Where the 360° camera stood (world, metres); unset: kDefaultPanoramaPosition. As
+    // SceneSettings::panorama_position.
+    std::optional<glm::dvec3> panorama_position;
+    EstimateSettings estimate;          // detection settings and the user's light pins
 };
 
 struct ArSceneLoadOptions {

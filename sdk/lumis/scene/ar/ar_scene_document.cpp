@@ -35,6 +35,8 @@ SceneDocument sceneDocumentOf(const ArScene& scene)
         settings.catcher_z = scene.catcher_z;
         settings.catcher_size = scene.catcher_size;
         settings.catcher_albedo.rgb = scene.catcher_albedo;
+        settings.panorama_position = scene.panorama_position;
+        settings.estimate = scene.estimate;
         SetSettings set_settings(settings);
         document.apply(set_settings);
     } catch (const Error& e) {

@@ -135,10 +135,22 @@ struct SceneSettings {
     Colour catcher_albedo{glm::dvec3(0.5)};
     std::string real_mesh;       // optional real-scene geometry (.ply/.obj/.off); empty if none
     std::string materials;       // material folder, relative to the scene's folder (empty: the default)
+    // Where the 360° camera stood when it captured settings.panorama (world, metres). A light
+    // pinned at a distance is placed at panorama_position + distance · direction, and an unpinned
+    // light's ray to the real geometry starts here (docs/lights.md, "Positions"). Unset: the
+    // world origin, FramePipelineOptions' default (kDefaultPanoramaPosition).
+    std::optional<glm::dvec3> panorama_position;
     EstimateSettings estimate;
     UnknownKeys unknown_keys;    // keys of the settings object this version does not know
     bool operator==(const SceneSettings&) const; // every field, the camera's included
 };
+
+// Where the 360° camera stands when a scene does not say (SceneSettings::panorama_position).
+inline constexpr glm::dvec3 kDefaultPanoramaPosition{0.0, 0.0, 0.0};
+inline glm::dvec3 panoramaPositionOf(const SceneSettings& settings)
+{
+    return settings.panorama_position.value_or(kDefaultPanoramaPosition);
+}
 
 // What a change touched: a view updates exactly that part.
 enum class ChangeKind {

@@ -264,6 +264,8 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
     if (s.catcher_size <= 0.0)
         fail(where + ".catcher.size", "must be positive, not " + number(s.catcher_size));
     checkColour(s.catcher_albedo, where + ".catcher.albedo");
+    if (s.panorama_position)
+        checkVec3(*s.panorama_position, where + ".panorama_position");
     if (s.estimate.detection_width != 0 && (s.estimate.detection_width < 16 || s.estimate.detection_width > 8192))
         fail(where + ".estimate.detection_width", "expected 0 (the default) or 16 to 8192 pixels, not " +
                                                       std::to_string(s.estimate.detection_width));

@@ -1,5 +1,6 @@
 // The AR scene files lumis read before the document (samples/ar_room/scene.json): a camera, a
-// frame, a panorama, a catcher and a flat list of objects. Each object becomes a root node (ids
+// frame, a panorama, a catcher, a flat list of objects and, as a document's settings have them,
+// the panorama's position and the estimate's settings (light pins). Each object becomes a root node (ids
 // 1, 2, … in file order, named after its model's file). The same keys, limits, asset rules and
 // errors as loadArScene.
 #include <lumis/scene/document/detail/document_checks.hpp>
@@ -10,7 +11,8 @@
 namespace lumis::document_detail {
 namespace {
 
-constexpr std::string_view kSceneKeys[] = {"description", "camera", "frame", "panorama", "catcher", "objects", "materials"};
+constexpr std::string_view kSceneKeys[] = {"description", "camera",    "frame",    "panorama",         "catcher",
+                                           "objects",     "materials", "estimate", "panorama_position"};
 constexpr std::string_view kObjectKeys[] = {"description", "model", "position", "rotation_deg", "scale",
                                             "material", "parameters", "variant"};
 
@@ -75,6 +77,11 @@ LoadedScene readArSceneFile(const SceneJson& in, const json& j)
     s.panorama = in.assetFile("$.panorama", in.field(j, "$", "panorama"), "panorama");
     if (const json* c = in.optional(j, "catcher"))
         in.catcher("$.catcher", *c, s);
+    // The same keys as a document's settings (docs/scene_document.md), at the top level.
+    if (const json* v = in.optional(j, "panorama_position"))
+        s.panorama_position = in.vec3("$.panorama_position", *v);
+    if (const json* e = in.optional(j, "estimate"))
+        in.estimate("$.estimate", *e, s.estimate);
     checkSettings(s, in.allowOutside(), in.where("$"));
     const json& objects = in.field(j, "$", "objects");
     if (!objects.is_array())

@@ -13,11 +13,7 @@ namespace {
 
 constexpr std::string_view kTopKeys[] = {"lumis_scene", "next_id", "settings", "nodes"};
 constexpr std::string_view kSettingsKeys[] = {"description", "camera", "frame", "panorama", "panorama_calibration",
-                                              "catcher", "real_mesh", "materials", "estimate"};
-constexpr std::string_view kEstimateKeys[] = {"filter_lights", "detection_width", "cube_face_size",
-                                              "detection_ratio", "min_power_fraction", "light_pins"};
-constexpr std::string_view kLightPinKeys[] = {"match", "suppress", "azimuth_deg", "elevation_deg", "colour",
-                                              "irradiance", "angular_radius_deg"};
+                                              "panorama_position", "catcher", "real_mesh", "materials", "estimate"};
 constexpr std::string_view kNodeKeys[] = {"id", "name", "description", "parent", "visible", "transform",
                                           "model", "material", "script", "light"};
 constexpr std::string_view kTransformKeys[] = {"position", "rotation_deg", "scale"};
@@ -27,34 +23,6 @@ constexpr std::string_view kScriptKeys[] = {"path", "properties"};
 constexpr std::string_view kLightKeys[] = {"kind", "colour", "intensity", "range", "spot_angle_deg", "enabled"};
 
 constexpr long long kMaxId = 1ll << 53; // ids are JSON numbers: exact as doubles below 2^53
-
-// {"match": [azimuth, elevation], "suppress": false, "azimuth_deg", "elevation_deg", "colour",
-// "irradiance", "angular_radius_deg"}: match is required, the values are checked by validate().
-LightPin readLightPin(const SceneJson& in, const std::string& p, const json& j)
-{
-    in.checkKeys(j, p, kLightPinKeys);
-    LightPin pin;
-    const json& match = in.field(j, p, "match");
-    if (!match.is_array() || match.size() != 2)
-        in.fail(p + ".match", "expected [azimuth_deg, elevation_deg] of the detected light the pin stands for");
-    pin.match_azimuth_deg = in.number(p + ".match[0]", match[0]);
-    pin.match_elevation_deg = in.number(p + ".match[1]", match[1]);
-    pin.azimuth_deg = pin.match_azimuth_deg;
-    pin.elevation_deg = pin.match_elevation_deg;
-    if (const json* v = in.optional(j, "suppress"))
-        pin.suppress = in.boolean(p + ".suppress", *v);
-    if (const json* v = in.optional(j, "azimuth_deg"))
-        pin.azimuth_deg = in.number(p + ".azimuth_deg", *v);
-    if (const json* v = in.optional(j, "elevation_deg"))
-        pin.elevation_deg = in.number(p + ".elevation_deg", *v);
-    if (const json* v = in.optional(j, "colour"))
-        pin.colour = in.vec3(p + ".colour", *v);
-    if (const json* v = in.optional(j, "irradiance"))
-        pin.irradiance = in.number(p + ".irradiance", *v);
-    if (const json* v = in.optional(j, "angular_radius_deg"))
-        pin.angular_radius_deg = in.number(p + ".angular_radius_deg", *v);
-    return pin; // checkSettings validates it with the document's wording
-}
 
 SceneSettings readSettings(const SceneJson& in, const json& j)
 {
@@ -77,29 +45,10 @@ SceneSettings readSettings(const SceneJson& in, const json& j)
         s.materials = in.assetFolder(p + ".materials", *v);
     if (const json* c = in.optional(j, "catcher"))
         in.catcher(p + ".catcher", *c, s);
-    if (const json* e = in.optional(j, "estimate")) {
-        in.checkKeys(*e, p + ".estimate", kEstimateKeys);
-        if (const json* v = in.optional(*e, "filter_lights"))
-            s.estimate.filter_lights = in.boolean(p + ".estimate.filter_lights", *v);
-        if (const json* v = in.optional(*e, "detection_width"))
-            s.estimate.detection_width = static_cast<int>(in.wholeNumber(p + ".estimate.detection_width", *v, 0, 8192));
-        if (const json* v = in.optional(*e, "cube_face_size"))
-            s.estimate.cube_face_size = static_cast<int>(in.wholeNumber(p + ".estimate.cube_face_size", *v, 0, 2048));
-        if (const json* v = in.optional(*e, "detection_ratio"))
-            s.estimate.detection_ratio = in.number(p + ".estimate.detection_ratio", *v);
-        if (const json* v = in.optional(*e, "min_power_fraction"))
-            s.estimate.min_power_fraction = in.number(p + ".estimate.min_power_fraction", *v);
-        if (const json* pins = in.optional(*e, "light_pins")) {
-            const std::string at = p + ".estimate.light_pins";
-            if (!pins->is_array())
-                in.fail(at, "expected an array of pins");
-            if (pins->size() > static_cast<std::size_t>(kMaxSceneDocumentLightPins))
-                in.fail(at, std::to_string(pins->size()) + " pins, more than " + std::to_string(kMaxSceneDocumentLightPins) +
-                                " (kMaxSceneDocumentLightPins)");
-            for (std::size_t i = 0; i < pins->size(); ++i)
-                s.estimate.light_pins.push_back(readLightPin(in, at + "[" + std::to_string(i) + "]", (*pins)[i]));
-        }
-    }
+    if (const json* v = in.optional(j, "panorama_position"))
+        s.panorama_position = in.vec3(p + ".panorama_position", *v);
+    if (const json* e = in.optional(j, "estimate"))
+        in.estimate(p + ".estimate", *e, s.estimate);
     checkSettings(s, in.allowOutside(), in.where(p));
     return s;
 }

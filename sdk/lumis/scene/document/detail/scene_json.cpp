@@ -236,6 +236,71 @@ void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s
         s.catcher_albedo.rgb = vec3(path + ".albedo", *v);
 }
 
+namespace {
+
+// {"match": [azimuth, elevation], "suppress": false, "azimuth_deg", "elevation_deg", "colour",
+// "irradiance", "angular_radius_deg", "distance_m"}: match is required, the values are checked by
+// validate() (checkSettings, with the document's wording); an absent distance_m leaves the pin a
+// direction only.
+LightPin readLightPin(const SceneJson& in, const std::string& p, const json& j)
+{
+    constexpr std::string_view kLightPinKeys[] = {"match", "suppress", "azimuth_deg", "elevation_deg", "colour",
+                                                  "irradiance", "angular_radius_deg", "distance_m"};
+    in.checkKeys(j, p, kLightPinKeys);
+    LightPin pin;
+    const json& match = in.field(j, p, "match");
+    if (!match.is_array() || match.size() != 2)
+        in.fail(p + ".match", "expected [azimuth_deg, elevation_deg] of the detected light the pin stands for");
+    pin.match_azimuth_deg = in.number(p + ".match[0]", match[0]);
+    pin.match_elevation_deg = in.number(p + ".match[1]", match[1]);
+    pin.azimuth_deg = pin.match_azimuth_deg;
+    pin.elevation_deg = pin.match_elevation_deg;
+    if (const json* v = in.optional(j, "suppress"))
+        pin.suppress = in.boolean(p + ".suppress", *v);
+    if (const json* v = in.optional(j, "azimuth_deg"))
+        pin.azimuth_deg = in.number(p + ".azimuth_deg", *v);
+    if (const json* v = in.optional(j, "elevation_deg"))
+        pin.elevation_deg = in.number(p + ".elevation_deg", *v);
+    if (const json* v = in.optional(j, "colour"))
+        pin.colour = in.vec3(p + ".colour", *v);
+    if (const json* v = in.optional(j, "irradiance"))
+        pin.irradiance = in.number(p + ".irradiance", *v);
+    if (const json* v = in.optional(j, "angular_radius_deg"))
+        pin.angular_radius_deg = in.number(p + ".angular_radius_deg", *v);
+    if (const json* v = in.optional(j, "distance_m"))
+        pin.distance_m = in.number(p + ".distance_m", *v);
+    return pin;
+}
+
+} // namespace
+
+void SceneJson::estimate(const std::string& p, const json& e, EstimateSettings& settings) const
+{
+    constexpr std::string_view kEstimateKeys[] = {"filter_lights", "detection_width", "cube_face_size",
+                                                  "detection_ratio", "min_power_fraction", "light_pins"};
+    checkKeys(e, p, kEstimateKeys);
+    if (const json* v = optional(e, "filter_lights"))
+        settings.filter_lights = boolean(p + ".filter_lights", *v);
+    if (const json* v = optional(e, "detection_width"))
+        settings.detection_width = static_cast<int>(wholeNumber(p + ".detection_width", *v, 0, 8192));
+    if (const json* v = optional(e, "cube_face_size"))
+        settings.cube_face_size = static_cast<int>(wholeNumber(p + ".cube_face_size", *v, 0, 2048));
+    if (const json* v = optional(e, "detection_ratio"))
+        settings.detection_ratio = number(p + ".detection_ratio", *v);
+    if (const json* v = optional(e, "min_power_fraction"))
+        settings.min_power_fraction = number(p + ".min_power_fraction", *v);
+    if (const json* pins = optional(e, "light_pins")) {
+        const std::string at = p + ".light_pins";
+        if (!pins->is_array())
+            fail(at, "expected an array of pins");
+        if (pins->size() > static_cast<std::size_t>(kMaxSceneDocumentLightPins))
+            fail(at, std::to_string(pins->size()) + " pins, more than " + std::to_string(kMaxSceneDocumentLightPins) +
+                         " (kMaxSceneDocumentLightPins)");
+        for (std::size_t i = 0; i < pins->size(); ++i)
+            settings.light_pins.push_back(readLightPin(*this, at + "[" + std::to_string(i) + "]", (*pins)[i]));
+    }
+}
+
 void SceneJson::loadLibrary(LoadedScene& scene) const
 {
     scene.library_folder = scene.settings.materials.empty() ? default_materials_ : resolve(scene.settings.materials);

@@ -63,6 +63,9 @@ public:
     PinholeCamera camera(const std::string& path, const json& j) const;
     // {"z", "size", "albedo"}, each optional, into the settings.
     void catcher(const std::string& path, const json& j, SceneSettings& settings) const;
+    // settings.estimate's keys (filter_lights, detection_width, …, light_pins) into `settings`;
+    // the values are checked by checkSettings.
+    void estimate(const std::string& path, const json& j, EstimateSettings& settings) const;
     // The material library of the scene (its "materials" folder, else the default), loaded once.
     void loadLibrary(LoadedScene& scene) const;
 
