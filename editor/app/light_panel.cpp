@@ -228,11 +228,11 @@ void drawPinEditor(EditorState& state, LightPinEdit& edit, std::size_t index, Li
 
 void drawLightRows(const LightEstimate& lights, const std::vector<LightPin>& pins)
 {
-    if (!ImGui::BeginTable("lights", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX,
+    if (!ImGui::BeginTable("lights", 7, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX,
                            ImVec2(0, 74)))
         return;
     ImGui::TableSetupScrollFreeze(1, 1);
-    for (const char* column : {"id", "az / el", "colour", "irradiance", "soft", "DoLP"})
+    for (const char* column : {"id", "az / el", "colour", "irradiance", "soft", "DoLP", "distance"})
         ImGui::TableSetupColumn(column);
     ImGui::TableHeadersRow();
     for (std::size_t i = 0; i < lights.lights.size(); ++i) {
@@ -259,6 +259,11 @@ void drawLightRows(const LightEstimate& lights, const std::vector<LightPin>& pin
         ImGui::TableSetColumnIndex(5);
         if (light.polarization.measured)
             ImGui::Text("%.2f", light.polarization.dolp);
+        else
+            ImGui::TextDisabled("-");
+        ImGui::TableSetColumnIndex(6); // where the light is: pinned, or on a ceiling or the mesh
+        if (light.placement != LightPlacement::None)
+            ImGui::Text("%.2f m (%s)", light.distance_m, toString(light.placement));
         else
             ImGui::TextDisabled("-");
         ImGui::PopID();

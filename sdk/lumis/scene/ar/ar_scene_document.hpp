@@ -1,7 +1,7 @@
 #pragma once
 // An ArScene (ar_scene.hpp: what loadArScene read, or one made in code) as a scene document: each
 // object a root node with its model, transform and material, the camera, frame, panorama,
-// catcher and materials folder as the settings. LiveArScene and renderArScene draw an ArScene
+// catcher, materials folder, panorama position and estimate settings as the settings. LiveArScene and renderArScene draw an ArScene
 // through it, so both kinds of scene are drawn by one code path (SceneView).
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/document/scene_document.hpp>
