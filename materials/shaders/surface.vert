@@ -1,6 +1,6 @@
 // Shared vertex shader of the lumis surface materials (GLSL 1.20, OSG compatibility context).
-// World-space position, normal and tangent frame for the fragment shaders; shadow coordinates
-// rebuilt from the eye planes osgShadow's ViewDependentShadowMap sets (NO_SHADERS mode).
+// World-space position, normal and tangent frame for the fragment shaders (shadows.glsl takes
+// each shadow map's coordinates from the world position).
 #include "common.glsl"
 
 attribute vec4 a_tangent; // xyz tangent, w handedness (at kTangentAttribute, shader_interface.hpp)
@@ -26,10 +26,6 @@ void main()
     v_uv = gl_MultiTexCoord0.xy;
 #ifdef PER_VERTEX_LIGHTING
     diffuseLight(v_world_normal, v_world_position, v_light_shadowed, v_light_unshadowed);
-#endif
-#ifdef SHADOWS
-    vec4 eye = gl_ModelViewMatrix * gl_Vertex;
-    computeShadowCoordinates(eye);
 #endif
     gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
 }

@@ -22,6 +22,7 @@
 #include <lumis/scene/nodes/local_probe.hpp>
 #include <lumis/scene/nodes/real_scene_mesh.hpp>
 #include <lumis/scene/nodes/shadow_catcher.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/nodes/shadowed_scene.hpp>
 #include <lumis/scene/nodes/video_background.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>

@@ -10,7 +10,7 @@
 #include <lumis/scene/nodes/environment_probe.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
 #include <lumis/scene/nodes/shadow_catcher.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <gtest/gtest.h>
@@ -20,7 +20,6 @@
 #include <opencv2/imgproc.hpp>
 #include <osg/Geode>
 #include <osg/Geometry>
-#include <osgShadow/ShadowedScene>
 
 #include <cstdlib>
 #include <filesystem>
@@ -61,9 +60,11 @@ TEST_P(MaterialGolden, SphereMatchesTheGoldenImage)
 
     osg::ref_ptr<osg::Node> sphere = lumis::loadGltf(std::string(LUMIS_DATA_DIR) + "/models/sphere.glb");
     const lumis::MaterialDefinition& lambert = library.at("lambert");
+    osg::ref_ptr<lumis::ShadowMaps> shadows = new lumis::ShadowMaps(rig.get());
+    rig->addChild(shadows);
     if (name == "shadow_catcher") {
         // The catcher is the floor: the sphere (lambert) casts its shadow on it.
-        rig->addChild(lumis::makeShadowCatcher(material, 0.0, 3.0));
+        shadows->addChild(lumis::makeShadowCatcher(material, 0.0, 3.0));
         sphere->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(lambert, {"SHADOWS"}));
         lumis::applyParameters(*sphere->getOrCreateStateSet(), lambert, {});
     } else {
@@ -71,12 +72,11 @@ TEST_P(MaterialGolden, SphereMatchesTheGoldenImage)
         lumis::applyParameters(*sphere->getOrCreateStateSet(), material, {});
     }
     sphere->setNodeMask(lumis::kCastsShadowMask | lumis::kReceivesShadowMask);
-    rig->addChild(sphere);
-    osg::ref_ptr<osgShadow::ShadowedScene> scene = lumis::makeShadowedScene(rig.get(), 1024);
+    shadows->addChild(sphere);
 
     lumis::OffscreenRenderer renderer(192, 192);
     renderer.setClearColor(osg::Vec4(0.25f, 0.25f, 0.3f, 1.0f));
-    renderer.setScene(scene.get());
+    renderer.setScene(rig.get());
     renderer.setCamera(osg::Matrixd::lookAt(eye, osg::Vec3(0.0f, 0.0f, 0.12f), osg::Vec3(0.0f, 0.0f, 1.0f)),
                        osg::Matrixd::perspective(35.0, 1.0, 0.05, 10.0));
     renderer.renderRgba8(); // the shadow map of the first frame settles

@@ -9,7 +9,7 @@
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
 #include <lumis/scene/nodes/real_scene_mesh.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include <lumis/scene/render/pinhole_projection.hpp>
 #include "support/synthetic_panorama.hpp"
@@ -19,7 +19,6 @@
 #include <osg/ComputeBoundsVisitor>
 #include <osg/Group>
 #include <osg/MatrixTransform>
-#include <osgShadow/ShadowedScene>
 #include <osg/Material>
 
 #include <cmath>
@@ -174,7 +173,9 @@ TEST(RealSceneMesh, AReconstructedFloorReceivesTheVirtualObjectsShadow)
     const auto library = lumis::loadMaterialLibrary(std::string(LUMIS_SOURCE_DIR) + "/materials");
     const lumis::MaterialDefinition& lambert = library.at("lambert");
     osg::ref_ptr<lumis::LightRig> rig = new lumis::LightRig;
-    osg::ref_ptr<osgShadow::ShadowedScene> root = lumis::makeShadowedScene(rig.get(), 1024);
+    osg::ref_ptr<lumis::ShadowMaps> shadows = new lumis::ShadowMaps(rig.get());
+    shadows->setTileSize(1024);
+    rig->addChild(shadows);
     rig->getOrCreateStateSet()->addUniform(new osg::Uniform("u_camera_position", osg::Vec3(0, 0, 3)));
     rig->getOrCreateStateSet()->addUniform(new osg::Uniform("u_linear_output", true));
 
@@ -200,8 +201,8 @@ TEST(RealSceneMesh, AReconstructedFloorReceivesTheVirtualObjectsShadow)
     floor->setMesh(floor_mesh);
     floor->getOrCreateStateSet()->setAttributeAndModes(lumis::buildProgram(lambert, {"SHADOWS"}));
     lumis::applyParameters(*floor->getOrCreateStateSet(), lambert, lumis::resolveParameters(lambert, {}, "test"));
-    rig->addChild(sphere);
-    rig->addChild(floor);
+    shadows->addChild(sphere);
+    shadows->addChild(floor);
     lumis::LightEstimate estimate;
     estimate.lights = {lumis::test::makeLight(glm::normalize(glm::dvec3(0.5, 0.0, 0.866)), 3.0)};
     rig->setEstimate(estimate);
@@ -215,7 +216,7 @@ TEST(RealSceneMesh, AReconstructedFloorReceivesTheVirtualObjectsShadow)
     camera.cy = 47.5;
     camera.rotation = glm::transpose(glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, -1)));
     camera.translation = -(camera.rotation * glm::dvec3(0.0, 0.0, 3.0));
-    const cv::Mat image = render(root.get(), camera);
+    const cv::Mat image = render(rig.get(), camera);
     const auto at = [&](double x) { // the floor point (x, 0, 0) in the image
         return image.at<cv::Vec4f>(48, static_cast<int>(std::lround(200.0 * x / 3.0 + 63.5)))[0];
     };

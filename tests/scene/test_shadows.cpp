@@ -1,13 +1,12 @@
-// Shadows from the light rig's main light through osgShadow's ViewDependentShadowMap and the
-// material library's SHADOWS variant: a sphere resting on a ground plane casts a shadow that lies
-// on the plane on the far side from the light, in the predicted direction; without SHADOWS there
-// is none.
+// Shadows from the light rig's lights through ShadowMaps and the material library's SHADOWS
+// variant: a sphere resting on a ground plane casts a shadow that lies on the plane on the far
+// side from the main light, in the predicted direction; without SHADOWS there is none.
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/scene/gltf/gltf_loader.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include "support/synthetic_panorama.hpp"
 
@@ -144,8 +143,8 @@ ShadowMeasurement measureShadow(const cv::Mat& image, const osg::Matrixd& view, 
 }
 
 struct ShadowScene {
-    osg::ref_ptr<lumis::LightRig> rig;
-    osg::ref_ptr<osgShadow::ShadowedScene> root;
+    osg::ref_ptr<lumis::LightRig> rig; // the root
+    osg::ref_ptr<lumis::ShadowMaps> shadows;
     osg::ref_ptr<osg::Uniform> camera_position;
 };
 
@@ -155,7 +154,8 @@ ShadowScene makeScene(const std::set<std::string>& defines, const lumis::LightEs
     const lumis::MaterialDefinition& lambert = library.at("lambert");
     ShadowScene s;
     s.rig = new lumis::LightRig;
-    s.root = lumis::makeShadowedScene(s.rig.get(), 2048);
+    s.shadows = new lumis::ShadowMaps(s.rig.get());
+    s.rig->addChild(s.shadows);
     s.camera_position = new osg::Uniform("u_camera_position", osg::Vec3());
     s.rig->getOrCreateStateSet()->addUniform(s.camera_position);
 
@@ -180,8 +180,8 @@ ShadowScene makeScene(const std::set<std::string>& defines, const lumis::LightEs
     ground_state->setAttributeAndModes(lumis::buildProgram(lambert, defines));
     lumis::applyParameters(*ground_state, lambert, lumis::resolveParameters(lambert, {{"albedo", {0.6, 0.6, 0.6}}}, "test"));
 
-    s.rig->addChild(place);
-    s.rig->addChild(ground);
+    s.shadows->addChild(place);
+    s.shadows->addChild(ground);
     s.rig->setEstimate(estimate);
     return s;
 }
@@ -222,7 +222,7 @@ double angleDeg(const osg::Vec2d& a, const osg::Vec2d& b)
 TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
 {
     // The main light: azimuth 30° (from +Y towards +X), elevation 50°, irradiance 3, and a weak
-    // fill light that casts no shadow (not the main light) but still lights the plane.
+    // fill light: its map (the second) darkens the plane by 10 % only, below the measure's 30 %.
     const glm::dvec3 l = lumis::test::directionFromDegrees(30.0, 50.0);
     const glm::dvec3 fill = lumis::test::directionFromDegrees(-90.0, 30.0);
     // Tracked lights (ids 1 and 2): the rig keeps each in its slot by id.
@@ -245,7 +245,7 @@ TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
     renderer.setClearColor(osg::Vec4(0.0f, 0.0f, 0.3f, 1.0f));
 
     ShadowScene unshadowed = makeScene({}, estimate);
-    renderer.setScene(unshadowed.root.get());
+    renderer.setScene(unshadowed.rig.get());
     const cv::Mat plain = render(renderer, unshadowed, along, "/tmp/shadow_off.png");
     const ShadowMeasurement off = measureShadow(plain, along.view, along.projection, along.eye);
     ASSERT_GT(off.plane_pixels, 100000);
@@ -254,9 +254,8 @@ TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
     EXPECT_LT(off.shadow_pixels, 20) << "without SHADOWS the plane has no dark region";
 
     // Two histories that leave the main light in different slots: it arrived first (slot 0, the
-    // fill in slot 1), or the fill did (the main light in slot 1). ViewDependentShadowMap with light
-    // number −1 would map every light and put the highest slot on shadowTexture0's unit, so the
-    // first history fails unless the light number follows the rig's main slot.
+    // fill in slot 1), or the fill did (the main light in slot 1). The strongest light's map is
+    // the first whichever slot it holds.
     lumis::LightEstimate main_first, fill_first;
     main_first.lights = {main_light};
     fill_first.lights = {fill_light};
@@ -264,12 +263,14 @@ TEST(Shadows, SphereCastsItsShadowAwayFromTheMainLight)
          {std::tuple{&main_first, 0, "main_first"}, std::tuple{&fill_first, 1, "fill_first"}}) {
         SCOPED_TRACE(label);
         ShadowScene shadowed = makeScene({"SHADOWS"}, *history);
-        renderer.setScene(shadowed.root.get());
+        renderer.setScene(shadowed.rig.get());
         render(renderer, shadowed, along, std::string("/tmp/shadow_") + label + "_before.png");
         shadowed.rig->setEstimate(estimate);
         render(renderer, shadowed, along, std::string("/tmp/shadow_") + label + ".png");
         ASSERT_EQ(shadowed.rig->mainSlot(), main_slot);
-        EXPECT_EQ(shadowed.root->getShadowSettings()->getLightNum(), main_slot);
+        ASSERT_EQ(shadowed.shadows->mapCount(), 2);
+        EXPECT_EQ(shadowed.shadows->slotOfMap(0), main_slot);
+        EXPECT_EQ(shadowed.shadows->slotOfMap(1), 1 - main_slot);
 
         std::vector<ShadowMeasurement> on;
         for (const auto& [v, name] : {std::pair{&along, "along"}, std::pair{&left, "left"}, std::pair{&right, "right"}}) {

@@ -10,6 +10,7 @@ namespace lumis {
 // ---- Limits (GLSL: the LUMIS_* name of kShaderConstants below)
 inline constexpr int kMaxLights = 8;            // LUMIS_MAX_LIGHTS: the u_light_* arrays, LightRig's slots
 inline constexpr int kShCoefficientCount = 9;   // LUMIS_SH_COEFFICIENTS: u_sh, order-2 SH (docs/environment.md order)
+inline constexpr int kMaxShadowMaps = 4;        // LUMIS_MAX_SHADOWS: the u_shadow_* arrays, ShadowMaps' tiles
 // LUMIS_MIN_LIGHT_DISTANCE_MM: lights.glsl's near clamp, in millimetres (the #defines are integers):
 // a point nearer a positioned light than this is lit as if at this distance, so 1/d² stays finite
 // as a surface passes through a lamp.
@@ -22,7 +23,7 @@ inline constexpr const char* kTangentAttributeName = "a_tangent"; // bound to kT
 // ---- Texture units and their samplers (docs/materials.md, "The shader interface"). No two
 // samplers of one program share a unit; whoever binds a texture sets its sampler to the unit.
 inline constexpr unsigned kBaseColorTextureUnit = 0;         // glTF base colour (sRGB)
-inline constexpr unsigned kShadowMapTextureUnit = 1;         // the main light's depth map; its eye planes too
+inline constexpr unsigned kShadowMapTextureUnit = 1;         // ShadowMaps' depth atlas (one tile per shadowed light)
 inline constexpr unsigned kNormalMapTextureUnit = 2;         // glTF tangent-space normal map (linear)
 inline constexpr unsigned kMetallicRoughnessTextureUnit = 3; // glTF metallic (B) roughness (G)
 inline constexpr unsigned kEnvironmentTextureUnit = 4;       // environment cube + prefiltered mips
@@ -30,7 +31,7 @@ inline constexpr unsigned kLocalSampleTextureUnit = 5;       // the object's loc
 inline constexpr unsigned kVideoBackgroundTextureUnit = 0;   // the camera frame (VideoBackground's own program)
 
 inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader; applyParameters (white)
-inline constexpr const char* kShadowMapSampler = "shadowTexture0";                  // makeShadowedScene
+inline constexpr const char* kShadowMapSampler = "u_shadow_atlas";                  // ShadowMaps: raw depths, compares in shadows.glsl
 inline constexpr const char* kNormalMapSampler = "u_normal_map";                    // glTF loader; applyParameters (flat)
 inline constexpr const char* kMetallicRoughnessSampler = "u_metallic_roughness_map"; // glTF loader
 inline constexpr const char* kEnvironmentSampler = "u_environment";                 // EnvironmentProbe
@@ -45,6 +46,11 @@ inline constexpr const char* kLightIrradianceUniform = "u_light_irradiance"; // 
 inline constexpr const char* kLightPositionUniform = "u_light_position";     // LightRig: vec4[kMaxLights], world: w 1 a light at xyz, w 0 directional
 inline constexpr const char* kLightAngularRadiusUniform = "u_light_angular_radius"; // LightRig: float[kMaxLights], radians, seen from the panorama
 inline constexpr const char* kLightShadowUniform = "u_light_shadow";         // LightRig: float[kMaxLights], 1 + shadow map index, 0 none
+inline constexpr const char* kShadowMatrixUniform = "u_shadow_matrix";     // ShadowMaps: mat4[kMaxShadowMaps], world → atlas (u, v, depth)
+inline constexpr const char* kShadowTileUniform = "u_shadow_tile";         // ShadowMaps: vec4[kMaxShadowMaps], the tile's atlas uv rectangle
+inline constexpr const char* kShadowDepthUniform = "u_shadow_depth";       // ShadowMaps: vec4[kMaxShadowMaps], near, far (m), perspective, m per uv
+inline constexpr const char* kShadowSourceUniform = "u_shadow_source";     // ShadowMaps: float[kMaxShadowMaps], tanθ (ortho) or radius R (m)
+inline constexpr const char* kShadowTexelUniform = "u_shadow_texel";       // ShadowMaps: float, 1 / atlas size
 inline constexpr const char* kShUniform = "u_sh";                            // LightRig: vec3[kShCoefficientCount], ambient radiance
 inline constexpr const char* kShadowSoftnessUniform = "u_shadow_softness";   // LightRig: float, 0 hard … 1 soft
 inline constexpr const char* kEnvironmentMaxLodUniform = "u_environment_max_lod"; // EnvironmentProbe: float, last mip level
@@ -69,6 +75,7 @@ struct ShaderConstant {
 inline constexpr ShaderConstant kShaderConstants[] = {
     {"LUMIS_MAX_LIGHTS", kMaxLights, true},
     {"LUMIS_SH_COEFFICIENTS", kShCoefficientCount, true},
+    {"LUMIS_MAX_SHADOWS", kMaxShadowMaps, true},
     {"LUMIS_SHADOW_TEXTURE_UNIT", static_cast<int>(kShadowMapTextureUnit), false},
     {"LUMIS_MIN_LIGHT_DISTANCE_MM", kMinLightDistanceMm, false},
 };
@@ -89,7 +96,7 @@ struct ShaderSampler {
 };
 inline constexpr ShaderSampler kShaderSamplers[] = {
     {kBaseColorSampler, kBaseColorTextureUnit, "sampler2D"},
-    {kShadowMapSampler, kShadowMapTextureUnit, "sampler2DShadow"},
+    {kShadowMapSampler, kShadowMapTextureUnit, "sampler2D"},
     {kNormalMapSampler, kNormalMapTextureUnit, "sampler2D"},
     {kMetallicRoughnessSampler, kMetallicRoughnessTextureUnit, "sampler2D"},
     {kEnvironmentSampler, kEnvironmentTextureUnit, "samplerCube"},
@@ -116,6 +123,11 @@ inline constexpr ShaderUniform kShaderUniforms[] = {
     {kLightPositionUniform, "vec4", "LUMIS_MAX_LIGHTS"},
     {kLightAngularRadiusUniform, "float", "LUMIS_MAX_LIGHTS"},
     {kLightShadowUniform, "float", "LUMIS_MAX_LIGHTS"},
+    {kShadowMatrixUniform, "mat4", "LUMIS_MAX_SHADOWS"},
+    {kShadowTileUniform, "vec4", "LUMIS_MAX_SHADOWS"},
+    {kShadowDepthUniform, "vec4", "LUMIS_MAX_SHADOWS"},
+    {kShadowSourceUniform, "float", "LUMIS_MAX_SHADOWS"},
+    {kShadowTexelUniform, "float", nullptr},
     {kShUniform, "vec3", "LUMIS_SH_COEFFICIENTS"},
     {kShadowSoftnessUniform, "float", nullptr},
     {kEnvironmentMaxLodUniform, "float", nullptr},
