@@ -225,6 +225,67 @@ TEST(ShadowMaps, ThePenumbraWidensWithTheLightsAngularRadius)
     }
 }
 
+// The floor pixels (outside the sphere seen from above) where `shadowed` is under half of `lit`:
+// their count and centroid (m).
+struct ShadowRegion {
+    int pixels = 0;
+    glm::dvec2 centroid{0.0};
+};
+ShadowRegion shadowRegion(const cv::Mat& shadowed, const cv::Mat& lit, double half)
+{
+    ShadowRegion region;
+    for (int y = 0; y < lit.rows; ++y)
+        for (int x = 0; x < lit.cols; ++x) {
+            const glm::dvec2 p((x + 0.5) / lit.cols * 2.0 * half - half, half - (y + 0.5) / lit.rows * 2.0 * half);
+            if (glm::length(p) < kSphereRadius * 1.03 || shadowed.at<cv::Vec4f>(y, x)[0] >= 0.5 * lit.at<cv::Vec4f>(y, x)[0])
+                continue;
+            ++region.pixels;
+            region.centroid += p;
+        }
+    if (region.pixels > 0)
+        region.centroid /= static_cast<double>(region.pixels);
+    return region;
+}
+
+TEST(ShadowMaps, APositionedLightCastsAPerspectiveShadow)
+{
+    constexpr double kHalf = 0.8;
+    lumis::OffscreenRenderer renderer(512, 512);
+    for (const glm::dvec3 position : {glm::dvec3(0.0, 0.0, 1.0), glm::dvec3(0.8, 0.0, 1.2)}) {
+        SCOPED_TRACE(testing::Message() << "lamp at " << position.x << ", " << position.y << ", " << position.z);
+        lumis::Light lamp = lumis::test::makeLight(glm::normalize(position - glm::dvec3(0.0, 0.0, kSphereRadius)), 2.0);
+        lamp.placement = lumis::LightPlacement::Pinned;
+        lamp.position = position;
+        lamp.distance_m = glm::length(position - glm::dvec3(0.0, 0.0, kSphereRadius));
+        cv::Mat images[2];
+        for (int shadows = 0; shadows < 2; ++shadows) {
+            Scene scene = makeScene(restingSphere(), shadows ? std::set<std::string>{"SHADOWS"} : std::set<std::string>{});
+            scene.rig->setEstimate(estimateOf({lamp}));
+            renderer.setScene(scene.rig.get());
+            images[shadows] = renderFromAbove(renderer, 0.0, 0.0, kHalf).clone();
+            if (shadows) {
+                EXPECT_GT(scene.shadows->texelSize(0), 0.0);
+            }
+        }
+        const ShadowRegion region = shadowRegion(images[1], images[0], kHalf);
+        const double pixel_area = std::pow(2.0 * kHalf / 512.0, 2.0);
+        std::printf("lamp at (%.1f, %.1f, %.1f): %d shadow pixels, centroid (%.4f, %.4f) m\n", position.x, position.y,
+                    position.z, region.pixels, region.centroid.x, region.centroid.y);
+        if (position.x == 0.0) {
+            // Straight above: a disc of radius H·tan(asin(r / (H − r))) around the contact point,
+            // less what the sphere hides from above.
+            const double shadow_radius = position.z * std::tan(std::asin(kSphereRadius / (position.z - kSphereRadius)));
+            const double hidden = kSphereRadius * 1.03;
+            const double expected = kPi * (shadow_radius * shadow_radius - hidden * hidden) / pixel_area;
+            EXPECT_NEAR(region.pixels, expected, 0.15 * expected);
+            EXPECT_LT(glm::length(region.centroid), 0.005);
+        } else {
+            ASSERT_GT(region.pixels, 1000);
+            EXPECT_LT(angleDeg(region.centroid, glm::dvec2(-position.x, -position.y)), 2.0);
+        }
+    }
+}
+
 TEST(ShadowMaps, AMapIsDrawnOnceAndReusedUntilSomethingItShowsChanges)
 {
     const glm::dvec3 l1 = directionFromDegrees(30.0, 50.0), l2 = directionFromDegrees(-100.0, 35.0);
