@@ -17,10 +17,20 @@ uniform vec4 u_shadow_depth[LUMIS_MAX_SHADOWS];    // near, far (m along the axi
 uniform float u_shadow_source[LUMIS_MAX_SHADOWS];  // tanθ (ortho) or the light's radius R in m (perspective)
 uniform float u_shadow_texel;                      // 1 / the atlas' side in texels
 
-const int kShadowSearchTaps = 12; // the blocker search
+const int kShadowSearchTaps = 8;  // the blocker search
 const int kShadowFilterTaps = 16; // the filter, each a 2×2 bilinear compare
 
-// Metres along the light's axis of a window depth z, and back.
+// Point i of a count-point Vogel spiral: spread evenly over the unit disc, at radius √((i + ½)/n).
+// Computed, not a constant array: llvmpipe reads a constant array indexed in a loop slowly (a
+// frame with one map took 290–400 ms against 215 ms computed, 1280×720).
+vec2 shadowDiscTap(int i, float count)
+{
+    float t = float(i) + 0.5;
+    float a = t * 2.39996323; // the golden angle
+    return sqrt(t / count) * vec2(cos(a), sin(a));
+}
+
+// Metres along the light's axis of a window depth z.
 float shadowDistance(vec4 depth, float z)
 {
     if (depth.z < 0.5)
@@ -29,20 +39,12 @@ float shadowDistance(vec4 depth, float z)
     return 2.0 * depth.x * depth.y / (depth.y + depth.x - ndc * (depth.y - depth.x));
 }
 
-float shadowWindowDepth(vec4 depth, float d)
+// dz/dd: window depth per metre at distance d (ortho 1/(f − n); perspective n·f/(d²(f − n))).
+// The compares shift the receiver's depth by a few millimetres: linear in d is close enough, and
+// no tap converts what it reads.
+float shadowDepthPerMetre(vec4 depth, float d)
 {
-    if (depth.z < 0.5)
-        return (d - depth.x) / (depth.y - depth.x);
-    float ndc = (depth.y + depth.x - 2.0 * depth.x * depth.y / d) / (depth.y - depth.x);
-    return 0.5 * ndc + 0.5;
-}
-
-// Point i of a count-point Vogel spiral: evenly spread over the unit disc.
-vec2 shadowDiscTap(int i, float count)
-{
-    float t = float(i) + 0.5;
-    float a = t * 2.39996323; // the golden angle
-    return sqrt(t / count) * vec2(cos(a), sin(a));
+    return depth.z < 0.5 ? 1.0 / (depth.y - depth.x) : depth.x * depth.y / (d * d * (depth.y - depth.x));
 }
 
 // The penumbra half-width (m, on the receiver at distance d_r) behind a blocker at d_b.
@@ -82,37 +84,36 @@ float lightVisibility(int k, vec3 p)
         return 1.0;
     vec4 depth = u_shadow_depth[m];
     float source = u_shadow_source[m];
-    float d_r = shadowDistance(depth, min(c.z, 1.0));
+    float z_r = min(c.z, 1.0);
+    float d_r = shadowDistance(depth, z_r);
     float metres_per_uv = depth.z < 0.5 ? depth.w : depth.w * d_r; // at the receiver
-    float texel_m = u_shadow_texel * metres_per_uv;
+    float z_per_metre = shadowDepthPerMetre(depth, d_r);
     // Receiver bias: two texels, plus a 45° slope across each tap's offset (a caster's own lit
     // side must not shadow itself; a receiver that casts nothing is never in the map).
-    float bias = 2.0 * texel_m;
+    float bias = 2.0 * u_shadow_texel * metres_per_uv;
     vec2 lo = tile.xy + 1.5 * u_shadow_texel, hi = tile.zw - 1.5 * u_shadow_texel;
     float max_radius = 0.5 * (tile.z - tile.x);
 
     // 1. Blockers: nearer than the receiver, within the cone from p to the light's disc.
     float search = clamp(shadowPenumbra(depth, source, d_r, depth.x) / metres_per_uv, u_shadow_texel, max_radius);
-    float blockers = 0.0, blocker_sum = 0.0;
+    float blockers = 0.0, blocker_z = 0.0;
     for (int i = 0; i < kShadowSearchTaps; ++i) {
         vec2 o = shadowDiscTap(i, float(kShadowSearchTaps)) * search;
-        float stored = shadowDistance(depth, texture2D(u_shadow_atlas, clamp(c.xy + o, lo, hi)).r);
-        if (stored < d_r - bias - length(o) * metres_per_uv) {
-            blockers += 1.0;
-            blocker_sum += stored;
-        }
+        float stored = texture2D(u_shadow_atlas, clamp(c.xy + o, lo, hi)).r;
+        float b = step(stored, z_r - z_per_metre * (bias + length(o) * metres_per_uv));
+        blockers += b;
+        blocker_z += b * stored;
     }
     if (blockers < 0.5)
         return 1.0; // most pixels: nothing between them and the light
 
     // 2. The penumbra from the mean blocker; 3. the filtered compares over it.
-    float width = shadowPenumbra(depth, source, d_r, blocker_sum / blockers);
+    float width = shadowPenumbra(depth, source, d_r, shadowDistance(depth, blocker_z / blockers));
     float radius = clamp(width / metres_per_uv, u_shadow_texel, max_radius);
     float lit = 0.0;
     for (int i = 0; i < kShadowFilterTaps; ++i) {
         vec2 o = shadowDiscTap(i, float(kShadowFilterTaps)) * radius;
-        float z = shadowWindowDepth(depth, d_r - bias - length(o) * metres_per_uv);
-        lit += shadowLitBilinear(clamp(c.xy + o, lo, hi), z);
+        lit += shadowLitBilinear(clamp(c.xy + o, lo, hi), z_r - z_per_metre * (bias + length(o) * metres_per_uv));
     }
     return lit / float(kShadowFilterTaps);
 }
