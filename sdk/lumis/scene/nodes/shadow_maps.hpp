@@ -57,7 +57,7 @@ public:
     int maxShadowedLights() const { return max_lights_; }
     // 0 (the default): Full quality, one 2048² tile or 1024² tiles for 2–4 maps. n > 0: n² tiles
     // whatever the count, in a 2n² atlas (kInteractiveTileSize for an interactive picture).
-    // Throws lumis::Error for n < 0, or n not in [64, 8192].
+    // Throws lumis::Error for any other n than 0 or 64 … 8192.
     void setTileSize(int texels);
     int tileSizeSetting() const { return tile_setting_; }
     // The scene's counter of changes to what casts (transforms, visibility, models): a new value

@@ -42,9 +42,9 @@ struct ShadowFit {
     double penumbra_margin = 0.0;
 };
 
-// The deepest point a shadow can fall on, along the light: rays from the casters' corners away
-// from the light end where they leave the receivers' box (its floor, for the usual Z-up scene).
-// Receivers deeper than that (or outside the map) cannot be shadowed by these casters.
+// Both fits reach the deepest point a shadow can fall on: rays from the casters' corners away from
+// the light end where they leave the receivers' box (its floor, for the usual Z-up scene).
+// Receivers deeper than that, or outside the map, cannot be shadowed by these casters.
 
 // A directional light: the box's axes are the light frame's, it contains every caster corner, is
 // widened by the penumbra a receiver down to the receivers' floor can have (h·tanθ each side, h the
