@@ -29,6 +29,16 @@ vec3 shIrradiance(vec3 n)
     return max(e, vec3(0.0));
 }
 
+// Radiance from SH in direction d: L(d) = Σ L_lm Y_lm(d).
+vec3 shRadiance(vec3 d)
+{
+    vec3 l = 0.282095 * u_sh[0];
+    l += 0.488603 * (u_sh[1] * d.y + u_sh[2] * d.z + u_sh[3] * d.x);
+    l += 1.092548 * (u_sh[4] * d.x * d.y + u_sh[5] * d.y * d.z + u_sh[7] * d.x * d.z) +
+         0.315392 * u_sh[6] * (3.0 * d.z * d.z - 1.0) + 0.546274 * u_sh[8] * (d.x * d.x - d.y * d.y);
+    return l;
+}
+
 #include "lights.glsl"
 #include "shadows.glsl"
 #include "occlusion.glsl"
@@ -39,7 +49,7 @@ vec3 shIrradiance(vec3 n)
 void diffuseLight(vec3 n, vec3 p, out vec3 shadowed, out vec3 unshadowed)
 {
     shadowed = vec3(0.0);
-    unshadowed = u_ambient_strength * shIrradiance(n) * ambientOcclusion(p, n);
+    unshadowed = u_ambient_strength * ambientIrradiance(p, n);
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;
@@ -123,7 +133,7 @@ vec3 fragmentDiffuseLight(vec3 n)
 #ifdef PER_VERTEX_LIGHTING
     return v_light_unshadowed + v_light_shadowed * mappedLightsVisibility(p);
 #else
-    vec3 e = u_ambient_strength * shIrradiance(n) * ambientOcclusion(p, n);
+    vec3 e = u_ambient_strength * ambientIrradiance(p, n);
     for (int k = 0; k < LUMIS_MAX_LIGHTS; ++k) {
         if (k >= u_light_count)
             break;

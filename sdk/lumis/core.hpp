@@ -8,6 +8,7 @@
 #include <lumis/core/capture/frame_source.hpp>
 #include <lumis/core/capture/v4l2_source.hpp>
 #include <lumis/core/composite/differential_composite.hpp>
+#include <lumis/core/composite/shadow_ratio.hpp>
 #include <lumis/core/environment/cube_map.hpp>
 #include <lumis/core/environment/cube_map_builder.hpp>
 #include <lumis/core/environment/cube_map_updater.hpp>

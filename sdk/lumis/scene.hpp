@@ -6,6 +6,7 @@
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/composite/ar_compositor.hpp>
+#include <lumis/scene/composite/occluder_spheres.hpp>
 #include <lumis/scene/document/commands.hpp>
 #include <lumis/scene/document/document_file.hpp>
 #include <lumis/scene/document/scene_document.hpp>
@@ -23,7 +24,6 @@
 #include <lumis/scene/nodes/real_scene_mesh.hpp>
 #include <lumis/scene/nodes/shadow_catcher.hpp>
 #include <lumis/scene/nodes/shadow_maps.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
 #include <lumis/scene/nodes/video_background.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include <lumis/scene/render/pinhole_projection.hpp>

@@ -58,14 +58,20 @@ struct LitRoom {
     }
 };
 
-TEST(LiveArSceneQuality, RenderModelIsTheCompositesWithVirtualPass)
+TEST(LiveArSceneQuality, RenderModelDrawsTheObjectsAsTheCompositeDoes)
 {
     LitRoom room;
     const lumis::ArFrame full = room.live.render(room.camera);
     const cv::Mat model = room.live.renderModel();
     ASSERT_EQ(model.type(), CV_32FC3);
-    ASSERT_EQ(model.size(), full.with_virtual.size());
-    EXPECT_LT(maxAbsDifference(model, full.with_virtual), 1e-6);
+    ASSERT_EQ(model.size(), full.composite.size());
+    const cv::Mat object = full.mask > 0.99f;
+    ASSERT_GT(cv::countNonZero(object), 100);
+    cv::Mat difference = cv::abs(model - full.composite);
+    difference.setTo(cv::Scalar::all(0.0), ~object);
+    EXPECT_LT(cv::norm(difference, cv::NORM_INF), 1e-6);
+    // Off the object the model shows the modelled floor, not the camera frame the composite has.
+    EXPECT_GT(meanAbsDifference(model, full.composite), 1e-3);
 }
 
 TEST(LiveArSceneQuality, TheInteractivePictureIsCloseAndTheFullOneComesBackExactly)
@@ -78,7 +84,10 @@ TEST(LiveArSceneQuality, TheInteractivePictureIsCloseAndTheFullOneComesBackExact
     const double mean = meanAbsDifference(interactive.composite, full.composite);
     EXPECT_GT(mean, 0.0) << "the interactive quality drew the full picture";
     EXPECT_LT(mean, 0.01);
-    const cv::Mat full_shadow = full.real_only - full.with_virtual, interactive_shadow = interactive.real_only - interactive.with_virtual;
+    // The darkening: how much the composite takes from the camera frame (at the render's size).
+    cv::Mat shown;
+    cv::resize(room.camera, shown, full.composite.size(), 0, 0, cv::INTER_AREA);
+    const cv::Mat full_shadow = shown - full.composite, interactive_shadow = shown - interactive.composite;
     cv::Mat floor_only;
     cv::compare(full.mask, 0.5f, floor_only, cv::CMP_LT); // outside the object itself
     const double full_darkening = cv::mean(full_shadow, floor_only)[1];

@@ -312,7 +312,7 @@ TEST(ShaderInterface, EveryShaderAgreesWithTheHeader)
         for (const std::string& p : problems)
             ADD_FAILURE() << p;
     }
-    EXPECT_EQ(files, 8u); // common.glsl, surface.vert and the six fragment shaders
+    EXPECT_EQ(files, 11u); // common.glsl with lights, shadows and occlusion.glsl, surface.vert, six fragment shaders
     // The declarations were read at all: those the header's limits and units are for are there.
     for (const char* name : {lumis::kLightDirectionUniform, lumis::kShUniform, lumis::kTangentAttributeName,
                              lumis::kShadowMapSampler, lumis::kEnvironmentSampler, "u_albedo"})
@@ -326,7 +326,7 @@ TEST(ShaderInterface, WrongShadersAreCaught)
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"uniform vec3 u_light_direction[8];", "hard-codes the limit LUMIS_MAX_LIGHTS (8); size it [LUMIS_MAX_LIGHTS]"},
         {"uniform vec3 u_sh[9];", "hard-codes the limit LUMIS_SH_COEFFICIENTS (9)"},
-        {"uniform vec3 u_sh[4];", "shader_interface.hpp sizes it [LUMIS_SH_COEFFICIENTS]"},
+        {"uniform vec3 u_sh[5];", "shader_interface.hpp sizes it [LUMIS_SH_COEFFICIENTS]"},
         {"uniform vec4 u_light_irradiance[LUMIS_MAX_LIGHTS];", "has it as vec3"},
         {"uniform float u_camera_position[LUMIS_MAX_LIGHTS];", "has it as vec3"},
         {"#define MAX_LIGHTS 8", "#define MAX_LIGHTS 8 hard-codes the limit LUMIS_MAX_LIGHTS"},

@@ -1,5 +1,5 @@
 # lumis::scene — OpenSceneGraph nodes, rendering and glTF on top of lumis::core.
-find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgViewer osgGA osgUtil osgShadow osgText)
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgViewer osgGA osgUtil osgText)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)

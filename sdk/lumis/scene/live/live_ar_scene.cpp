@@ -3,18 +3,17 @@
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/color.hpp>
 #include <lumis/scene/ar/ar_scene_document.hpp>
+#include <lumis/scene/composite/occluder_spheres.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/environment_probe.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 #include <lumis/scene/render/pinhole_projection.hpp>
 #include <lumis/scene/view/scene_view.hpp>
 #include <lumis/scene/view/virtual_lights.hpp>
 
 #include <opencv2/imgproc.hpp>
-#include <osgShadow/ShadowedScene>
-#include <osgShadow/ViewDependentShadowMap>
 
 namespace lumis {
 namespace {
@@ -39,12 +38,7 @@ struct LiveArScene::Impl {
     osg::ref_ptr<LightRig> rig;
     EnvironmentProbe probe;
     osg::ref_ptr<osg::Uniform> camera_position;
-    osg::ref_ptr<osgShadow::ShadowedScene> shadowed;
-    // The shadow technique of each quality: a ViewDependentShadowMap makes its map's texture
-    // when it first draws, at the settings' size then, so each size has a technique of its own
-    // (swapped in, never re-made).
-    osg::ref_ptr<osgShadow::ShadowTechnique> full_shadows, interactive_shadows;
-    osg::Vec2s full_shadow_size;
+    osg::ref_ptr<ShadowMaps> shadows;
     RenderQuality quality = RenderQuality::Full;
     std::unique_ptr<OffscreenRenderer> renderer;
     std::unique_ptr<ArCompositor> compositor;
@@ -53,6 +47,7 @@ struct LiveArScene::Impl {
     LightEstimate estimate, merged;
     unsigned long long lights_version = 0; // of the virtual lights in `merged`
     bool rig_fed = false;
+    unsigned long long occluders_version = ~0ull; // the view's, when the occluder spheres were taken
     cv::Mat frame_linear;
     cv::Mat srgb_lut;
 };
@@ -98,17 +93,21 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
     s.camera_position = new osg::Uniform(kCameraPositionUniform, osg::Vec3(0, 0, 0));
     root_state->addUniform(s.camera_position);
     root_state->addUniform(new osg::Uniform(kLinearOutputUniform, true));
-    // The real floor, modelled for differential rendering (it receives the objects' shadows),
-    // then the document's nodes.
-    s.rig->addChild(s.view->realRoot());
-    s.rig->addChild(s.view->virtualRoot());
-    s.shadowed = makeShadowedScene(s.rig.get());
-    s.full_shadows = s.shadowed->getShadowTechnique();
-    s.full_shadow_size = s.shadowed->getShadowSettings()->getTextureSize();
-
     s.renderer = std::make_unique<OffscreenRenderer>(w, h);
-    s.renderer->setScene(s.shadowed.get());
-    s.compositor = std::make_unique<ArCompositor>(*s.renderer, s.view->realRoot(), s.view->virtualRoot());
+    const auto catcher = document.materials().find(kCatcherMaterial);
+    if (catcher == document.materials().end())
+        throw Error((document.file().empty() ? std::string("the scene document") : document.file()) + ": no material '" +
+                    kCatcherMaterial + "' in " + document.materialsFolder() + " to composite the AR frame with");
+    s.compositor = std::make_unique<ArCompositor>(*s.renderer, catcher->second);
+    // The camera frame, the real floor over it (it receives the objects' shadows and
+    // occlusion: ArCompositor), then the document's nodes.
+    s.shadows = new ShadowMaps(s.rig.get());
+    s.rig->addChild(s.shadows);
+    s.shadows->addChild(s.compositor->background());
+    s.compositor->receivers()->addChild(s.view->realRoot());
+    s.shadows->addChild(s.compositor->receivers());
+    s.shadows->addChild(s.view->virtualRoot());
+    s.renderer->setScene(s.rig.get());
     setCamera(camera);
     if (follow) {
         s.follow = follow;
@@ -196,20 +195,17 @@ void LiveArScene::prepareRender(RenderQuality quality)
     // A virtual light moved, appeared or went since the rig was fed: feed it again.
     if (s.rig_fed ? s.view->lightsVersion() != s.lights_version : !s.view->virtualLights().empty())
         feedRig();
+    // The objects moved, appeared, went or changed model: the ambient occlusion's spheres again.
+    if (s.view->lightsVersion() != s.occluders_version) {
+        setOccluderUniforms(*s.rig->getOrCreateStateSet(), occluderSpheres(*s.view->virtualRoot(), kMaxOccluders));
+        s.occluders_version = s.view->lightsVersion();
+    }
+    // What casts moved, appeared or went: the shadow maps are drawn again.
+    s.shadows->setCastersVersion(s.view->lightsVersion());
     if (quality == s.quality)
         return;
     s.quality = quality;
-    osgShadow::ShadowSettings& settings = *s.shadowed->getShadowSettings();
-    if (quality == RenderQuality::Interactive) {
-        constexpr auto side = static_cast<short>(kInteractiveShadowMapSize);
-        settings.setTextureSize(osg::Vec2s(side, side));
-        if (!s.interactive_shadows)
-            s.interactive_shadows = new osgShadow::ViewDependentShadowMap;
-        s.shadowed->setShadowTechnique(s.interactive_shadows.get());
-    } else {
-        settings.setTextureSize(s.full_shadow_size);
-        s.shadowed->setShadowTechnique(s.full_shadows.get());
-    }
+    s.shadows->setTileSize(quality == RenderQuality::Interactive ? kInteractiveShadowMapSize : 0);
 }
 
 cv::Mat LiveArScene::renderModel(RenderQuality quality)
@@ -242,6 +238,9 @@ ArFrame LiveArScene::render(const cv::Mat& camera_frame, RenderQuality quality)
         cv::resize(frame, frame, cv::Size(s.renderer->width(), s.renderer->height()), 0, 0, cv::INTER_AREA);
     return s.compositor->render(frame);
 }
+
+void LiveArScene::setCompositeForm(CompositeForm form) { impl_->compositor->setForm(form); }
+CompositeForm LiveArScene::compositeForm() const { return impl_->compositor->form(); }
 
 int LiveArScene::width() const { return impl_->renderer->width(); }
 const RenderTiming& LiveArScene::lastRenderTiming() const { return impl_->renderer->lastTiming(); }

@@ -20,6 +20,9 @@ namespace lumis {
 
 class SceneView;
 
+// The material the real surfaces composite with (its COMPOSITE variant).
+inline constexpr const char* kCatcherMaterial = "shadow_catcher";
+
 class LiveArScene {
 public:
     // Builds the graph of `document` and follows it: every command applied to the document
@@ -53,18 +56,24 @@ public:
     void setCamera(const PinholeCamera& camera);
 
     // How much a picture may cost. Interactive is for pictures that are replaced within a
-    // fraction of a second (an editor's drag): the shadow map has kInteractiveShadowMapSize² texels
+    // fraction of a second (an editor's drag): each shadow map has kInteractiveShadowMapSize² texels
     // instead of the scene's (the shadows are blockier); everything else is drawn as in Full.
     enum class RenderQuality { Full, Interactive };
     static constexpr int kInteractiveShadowMapSize = 512;
 
     // Renders over `camera_frame` (CV_32FC3 linear, or CV_8UC3 sRGB; resized to the render
-    // size when it differs).
+    // size when it differs), in one pass (ArCompositor): the frame, the real floor multiplying it
+    // by the objects' shadow factor, the objects.
     ArFrame render(const cv::Mat& camera_frame, RenderQuality quality = RenderQuality::Full);
-    // The modelled real scene and the virtual objects in one pass, as ArFrame::with_virtual
-    // (CV_32FC3 linear): a view with no camera frame to composite over (an editor's free
-    // camera) needs neither the real-only pass nor the mask.
+    // The modelled real scene (the floor drawn with its lambert material) and the virtual objects,
+    // CV_32FC3 linear: a view with no camera frame to composite over (an editor's free camera).
     cv::Mat renderModel(RenderQuality quality = RenderQuality::Full);
+
+    // How the floor's shadow factor is formed (lumis/core/composite/shadow_ratio.hpp): the ratio
+    // of occluded to unoccluded irradiance (the default), or differential through the catcher's
+    // albedo and the camera's radiance.
+    void setCompositeForm(CompositeForm form);
+    CompositeForm compositeForm() const;
 
     int width() const;
     const RenderTiming& lastRenderTiming() const; // of the last pass

@@ -83,6 +83,7 @@ ArRenderResult render(const SceneDocument& document, int width, int height, cons
     demand.lights = true; // the result reports the estimate, whatever the materials read
     FramePipelineOptions options = FramePipelineOptions::stillFrame(settings.camera);
     applyEstimateSettings(settings.estimate, options);
+    options.panorama_position = panoramaPositionOf(settings); // where pinned distances start
     options.filter_lights = false; // one frame: nothing to filter
     FramePipeline pipeline(options);
     const FrameOutputs& out = pipeline.process(&panorama, &ar, demand);
@@ -99,11 +100,9 @@ ArRenderResult render(const SceneDocument& document, int width, int height, cons
     live->render(camera_frame); // first frame: programs compile, the shadow map settles
     const ArFrame frame = live->render(camera_frame);
     result.timing.draw_ms = frame.render_ms;
-    result.timing.readback_ms = live->lastRenderTiming().readback_ms * 3.0; // three passes
+    result.timing.readback_ms = live->lastRenderTiming().readback_ms; // one pass
     result.timing.composite_ms = frame.composite_ms;
     result.composite = frame.composite;
-    result.with_virtual = frame.with_virtual;
-    result.real_only = frame.real_only;
     result.mask = frame.mask;
     return result;
 }

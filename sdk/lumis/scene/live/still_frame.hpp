@@ -2,7 +2,7 @@
 // One AR frame from a scene (lumis render): the scene's 360° panorama and AR camera frame go
 // through one FramePipeline run (FramePipelineOptions::stillFrame: full-resolution detection,
 // the camera registered where the scene puts it), whose outputs a LiveArScene applies and renders
-// as the differential composite (docs/rendering.md). Estimation happens in core, once; a live
+// as the one-pass composite (docs/rendering.md). Estimation happens in core, once; a live
 // stream and a still frame are lit by the same code.
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>
@@ -20,7 +20,7 @@ struct ArRenderTiming {
 struct ArRenderResult {
     LightEstimate estimate;
     cv::Mat composite;                  // CV_32FC3 linear, the AR frame
-    cv::Mat with_virtual, real_only, mask;
+    cv::Mat mask;                       // CV_32FC1 coverage of the virtual objects
     ArRenderTiming timing;
 };
 

@@ -15,6 +15,7 @@ inline constexpr int kMaxShadowMaps = 4;        // LUMIS_MAX_SHADOWS: the u_shad
 // a point nearer a positioned light than this is lit as if at this distance, so 1/d² stays finite
 // as a surface passes through a lamp.
 inline constexpr int kMinLightDistanceMm = 100;
+inline constexpr int kMaxOccluders = 16;        // LUMIS_MAX_OCCLUDERS: the u_occluder* arrays (ambient occlusion spheres)
 
 // ---- Vertex attributes OSG has no fixed slot for (position, normal, colour and uv have theirs)
 inline constexpr unsigned kTangentAttribute = 6;                  // vec4: xyz tangent, w handedness (±1)
@@ -29,6 +30,7 @@ inline constexpr unsigned kMetallicRoughnessTextureUnit = 3; // glTF metallic (B
 inline constexpr unsigned kEnvironmentTextureUnit = 4;       // environment cube + prefiltered mips
 inline constexpr unsigned kLocalSampleTextureUnit = 5;       // the object's local sample (IBL_LOCAL)
 inline constexpr unsigned kVideoBackgroundTextureUnit = 0;   // the camera frame (VideoBackground's own program)
+inline constexpr unsigned kCompositeFrameTextureUnit = 6;    // the camera frame again, for the catcher's COMPOSITE variant
 
 inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader; applyParameters (white)
 inline constexpr const char* kShadowMapSampler = "u_shadow_atlas";                  // ShadowMaps: raw depths, compares in shadows.glsl
@@ -37,6 +39,7 @@ inline constexpr const char* kMetallicRoughnessSampler = "u_metallic_roughness_m
 inline constexpr const char* kEnvironmentSampler = "u_environment";                 // EnvironmentProbe
 inline constexpr const char* kLocalSampleSampler = "u_local_sample";                // LocalProbe
 inline constexpr const char* kVideoSampler = "u_video";                             // VideoBackground
+inline constexpr const char* kCompositeFrameSampler = "u_camera_frame";             // ArCompositor (shadow_catcher COMPOSITE)
 
 // ---- Uniforms the SDK sets (besides the samplers), with who sets them
 inline constexpr const char* kLightCountUniform = "u_light_count";           // LightRig: int, lights in use
@@ -55,6 +58,10 @@ inline constexpr const char* kShUniform = "u_sh";                            // 
 inline constexpr const char* kShadowSoftnessUniform = "u_shadow_softness";   // LightRig: float, 0 hard … 1 soft
 inline constexpr const char* kEnvironmentMaxLodUniform = "u_environment_max_lod"; // EnvironmentProbe: float, last mip level
 inline constexpr const char* kCameraPositionUniform = "u_camera_position";   // LiveArScene (or the caller): vec3, world
+inline constexpr const char* kOccluderCountUniform = "u_occluder_count";     // LiveArScene: int, spheres in use
+inline constexpr const char* kOccluderUniform = "u_occluder";                // LiveArScene: vec4[kMaxOccluders], world centre, radius
+inline constexpr const char* kOccluderAlbedoUniform = "u_occluder_albedo";   // LiveArScene: float[kMaxOccluders], mean albedo
+inline constexpr const char* kViewportSizeUniform = "u_viewport_size";       // LiveArScene: vec2, the render's pixels (the catcher reads the frame)
 inline constexpr const char* kLinearOutputUniform = "u_linear_output";       // LiveArScene: bool, linear float output
 inline constexpr const char* kBaseColorUniform = "u_base_color";             // glTF loader: vec4, linear
 inline constexpr const char* kMetallicUniform = "u_metallic";                // glTF loader: float
@@ -76,6 +83,7 @@ inline constexpr ShaderConstant kShaderConstants[] = {
     {"LUMIS_MAX_LIGHTS", kMaxLights, true},
     {"LUMIS_SH_COEFFICIENTS", kShCoefficientCount, true},
     {"LUMIS_MAX_SHADOWS", kMaxShadowMaps, true},
+    {"LUMIS_MAX_OCCLUDERS", kMaxOccluders, true},
     {"LUMIS_SHADOW_TEXTURE_UNIT", static_cast<int>(kShadowMapTextureUnit), false},
     {"LUMIS_MIN_LIGHT_DISTANCE_MM", kMinLightDistanceMm, false},
 };
@@ -102,6 +110,7 @@ inline constexpr ShaderSampler kShaderSamplers[] = {
     {kEnvironmentSampler, kEnvironmentTextureUnit, "samplerCube"},
     {kLocalSampleSampler, kLocalSampleTextureUnit, "sampler2D"},
     {kVideoSampler, kVideoBackgroundTextureUnit, "sampler2D"},
+    {kCompositeFrameSampler, kCompositeFrameTextureUnit, "sampler2D"},
 };
 
 // The samplers a material's texture slot may name (materials/*.json "textures"): the surface
@@ -132,6 +141,10 @@ inline constexpr ShaderUniform kShaderUniforms[] = {
     {kShadowSoftnessUniform, "float", nullptr},
     {kEnvironmentMaxLodUniform, "float", nullptr},
     {kCameraPositionUniform, "vec3", nullptr},
+    {kOccluderCountUniform, "int", nullptr},
+    {kOccluderUniform, "vec4", "LUMIS_MAX_OCCLUDERS"},
+    {kOccluderAlbedoUniform, "float", "LUMIS_MAX_OCCLUDERS"},
+    {kViewportSizeUniform, "vec2", nullptr},
     {kLinearOutputUniform, "bool", nullptr},
     {kBaseColorUniform, "vec4", nullptr},
     {kMetallicUniform, "float", nullptr},

@@ -3,7 +3,7 @@
 #include <lumis/core/error.hpp>
 #include <lumis/core/image/color.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 
 #include <glm/geometric.hpp>
 #include <osg/ColorMask>

@@ -2,7 +2,7 @@
 
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/horizontal_plane.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 
 #include <osg/BlendFunc>
 

@@ -19,9 +19,6 @@
 // (each map holds all casters, widened by the widest penumbra).
 #include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
-// kCastsShadowMask and kReceivesShadowMask are defined there until shadowed_scene.* is removed;
-// then their two lines move here.
-#include <lumis/scene/nodes/shadowed_scene.hpp>
 
 #include <osg/Camera>
 #include <osg/Group>
@@ -33,6 +30,9 @@
 #include <memory>
 
 namespace lumis {
+
+inline constexpr unsigned kCastsShadowMask = 0x1;
+inline constexpr unsigned kReceivesShadowMask = 0x2;
 
 struct ShadowMapStats {
     unsigned long long rendered = 0; // frames the map was drawn

@@ -19,18 +19,18 @@ varying vec2 v_uv;
 void main() { v_uv = gl_MultiTexCoord0.xy; gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex; }
 )";
 // The texture holds the frame as stored (sRGB bytes or linear floats); no re-encoding.
-std::string fragmentShader()
+std::string fragmentShader(float alpha)
 {
     const std::string sampler = kVideoSampler;
     return "#version 120\n"
            "uniform sampler2D " + sampler + ";\n"
            "varying vec2 v_uv;\n"
-           "void main() { gl_FragColor = vec4(texture2D(" + sampler + ", v_uv).rgb, 1.0); }\n";
+           "void main() { gl_FragColor = vec4(texture2D(" + sampler + ", v_uv).rgb, " + std::to_string(alpha) + "); }\n";
 }
 
 } // namespace
 
-VideoBackground::VideoBackground()
+VideoBackground::VideoBackground(float alpha)
 {
     setName("lumis VideoBackground");
     setRenderOrder(osg::Camera::NESTED_RENDER, -1); // before the scene
@@ -51,11 +51,14 @@ VideoBackground::VideoBackground()
     state->setTextureAttributeAndModes(kVideoBackgroundTextureUnit, texture_.get(), osg::StateAttribute::ON);
     osg::ref_ptr<osg::Program> program = new osg::Program;
     program->addShader(new osg::Shader(osg::Shader::VERTEX, kVertex));
-    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, fragmentShader()));
+    program->addShader(new osg::Shader(osg::Shader::FRAGMENT, fragmentShader(alpha)));
     state->setAttributeAndModes(program);
     state->addUniform(new osg::Uniform(kVideoSampler, static_cast<int>(kVideoBackgroundTextureUnit)));
     state->setAttributeAndModes(new osg::Depth(osg::Depth::ALWAYS, 0.0, 1.0, false)); // no depth writes
     state->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+    // A nested camera's subgraph is culled into the parent's bins: its own bin, before every
+    // other (the receivers' −1, the scene's 0), is what puts the frame behind everything.
+    state->setRenderBinDetails(kVideoBackgroundBin, "RenderBin");
     addChild(geode);
 }
 

@@ -1,19 +1,25 @@
 #pragma once
 // The AR camera frame behind everything: a full-view quad drawn first (its own orthographic
-// camera, no depth writes) with one texture that update() refreshes in place. For on-screen AR
-// views; the offscreen compositor uses the frame directly.
+// camera, no depth writes) with one texture that update() refreshes in place. On-screen AR views
+// draw it opaque; the compositor (ArCompositor) draws it with alpha 0, so that the frame's alpha
+// is the virtual objects' coverage, and reads the same texture in the catcher.
 #include <opencv2/core/mat.hpp>
 #include <osg/Camera>
 #include <osg/Texture2D>
 
 namespace lumis {
 
+inline constexpr int kVideoBackgroundBin = -10; // the render bin its quad is drawn in
+
 class VideoBackground : public osg::Camera {
 public:
-    VideoBackground();
+    // `alpha` is what the quad writes to the framebuffer's alpha.
+    explicit VideoBackground(float alpha = 1.0f);
 
     // 8-bit sRGB RGB (or float linear RGB) frame, top row first.
     void update(const cv::Mat& frame);
+    // The frame as a texture (on kVideoBackgroundTextureUnit here), for whoever else reads it.
+    osg::Texture2D* texture() { return texture_.get(); }
 
 private:
     osg::ref_ptr<osg::Texture2D> texture_;

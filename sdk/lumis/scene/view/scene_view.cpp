@@ -7,7 +7,7 @@
 #include <lumis/scene/materials/detail/material_textures.hpp>
 #include <lumis/scene/materials/material_program.hpp>
 #include <lumis/scene/nodes/horizontal_plane.hpp>
-#include <lumis/scene/nodes/shadowed_scene.hpp>
+#include <lumis/scene/nodes/shadow_maps.hpp>
 #include <lumis/scene/view/detail/scene_view_impl.hpp>
 
 #include <osg/ComputeBoundsVisitor>

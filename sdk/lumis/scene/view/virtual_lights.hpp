@@ -9,7 +9,7 @@
 // fades out by its distance to that centre. The Light's direction, irradiance_rgb and distance_m
 // are as seen from the lit centre (E there = intensity · window · cone / d²), which is what
 // orders the lights and what LightRig carries back to I = E · d². Merged into the estimate's
-// lights, strongest first, the strongest of all casts the shadow (LightRig, makeShadowedScene).
+// lights, strongest first, the strongest of all casts the shadow (LightRig, ShadowMaps).
 #include <lumis/core/lights/light_estimate.hpp>
 #include <lumis/scene/document/scene_document.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
