@@ -106,10 +106,14 @@ json settingsJson(const SceneSettings& s, const Writer& w)
             if (!pin.suppress)
                 pj.update({{"azimuth_deg", pin.azimuth_deg}, {"elevation_deg", pin.elevation_deg}, {"colour", vec3(pin.colour)},
                            {"irradiance", pin.irradiance}, {"angular_radius_deg", pin.angular_radius_deg}});
+            if (!pin.suppress && pin.distance_m) // absent: the pin is a direction only
+                pj["distance_m"] = *pin.distance_m;
             pins.push_back(std::move(pj));
         }
         j["estimate"]["light_pins"] = std::move(pins);
     }
+    if (s.panorama_position)
+        j["panorama_position"] = vec3(*s.panorama_position);
     if (!s.description.empty())
         j["description"] = s.description;
     for (const auto& [value, key] : {std::pair{&s.frame, "frame"}, std::pair{&s.panorama, "panorama"},
