@@ -42,3 +42,10 @@ if(TARGET lumis_lua)
   add_executable(bench_lua bench_lua.cpp)
   target_link_libraries(bench_lua PRIVATE lumis::lua lumis_test_support benchmark::benchmark lumis_warnings)
 endif()
+
+# The AR frame on the CPU renderer (LiveArScene, samples/ar_room): only with the scene layer.
+if(TARGET lumis_scene)
+  add_executable(bench_ar_frame bench_ar_frame.cpp)
+  target_link_libraries(bench_ar_frame PRIVATE lumis::scene benchmark::benchmark lumis_warnings)
+  target_compile_definitions(bench_ar_frame PRIVATE LUMIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

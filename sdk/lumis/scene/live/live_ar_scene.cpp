@@ -249,5 +249,6 @@ const PinholeCamera& LiveArScene::camera() const { return impl_->camera; }
 osg::Group* LiveArScene::root() { return impl_->rig.get(); }
 const SceneDocument& LiveArScene::document() const { return *impl_->doc; }
 const SceneView& LiveArScene::view() const { return *impl_->view; }
+const ShadowMaps& LiveArScene::shadows() const { return *impl_->shadows; }
 
 } // namespace lumis

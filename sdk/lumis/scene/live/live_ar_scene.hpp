@@ -19,6 +19,7 @@ class Group;
 namespace lumis {
 
 class SceneView;
+class ShadowMaps;
 
 // The material the real surfaces composite with (its COMPOSITE variant).
 inline constexpr const char* kCatcherMaterial = "shadow_catcher";
@@ -82,6 +83,7 @@ public:
     osg::Group* root(); // the light rig: everything drawn (for a viewer window)
     const SceneDocument& document() const;
     const SceneView& view() const; // the document's graph, its counters and problems
+    const ShadowMaps& shadows() const; // the shadow maps: which lights cast, rendered and reused
 
 private:
     struct Still {};
