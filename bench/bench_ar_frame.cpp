@@ -10,11 +10,13 @@
 #include <lumis/scene/live/live_ar_scene.hpp>
 #include <lumis/scene/live/still_frame.hpp>
 #include <lumis/scene/nodes/shadow_maps.hpp>
+#include <lumis/scene/render/offscreen_renderer.hpp>
 
 #include <benchmark/benchmark.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 #include <opencv2/imgproc.hpp>
+#include <osg/Group>
 
 #include <cmath>
 #include <memory>
@@ -93,6 +95,18 @@ void BM_ArFrameModel(benchmark::State& state) // the free camera: the modelled f
         benchmark::DoNotOptimize(r.live->renderModel().data);
 }
 
+// Nothing drawn: the clear, the float target's readback and OSG's frame, the floor of any frame.
+void BM_EmptyFrame(benchmark::State& state)
+{
+    lumis::OffscreenRenderer renderer(kWidth, kHeight);
+    osg::ref_ptr<osg::Group> empty = new osg::Group;
+    renderer.setScene(empty.get());
+    renderer.renderRgbaFloat();
+    for (auto _ : state)
+        benchmark::DoNotOptimize(renderer.renderRgbaFloat().data);
+}
+
+BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ArFrameStatic)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ArFrameMovingLight)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ArFrameInteractive)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);

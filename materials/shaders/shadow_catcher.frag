@@ -3,24 +3,22 @@
 // Default: invisible except for the shadows, black with the shadow's opacity as alpha, so that
 // blending darkens the video behind it (on-screen overlays).
 //
-// COMPOSITE (LiveArScene's one-pass AR frame, docs/rendering.md): the fragment is drawn over the
-// camera frame with a multiplying blend (the frame × what this outputs, alpha kept). It outputs
-// the change the objects make to the light the real surface receives, from every light with its
-// visibility and the SH ambient with the objects' occlusion:
+// COMPOSITE (the one-pass AR frame, ArCompositor, docs/rendering.md): drawn over the camera frame
+// already in the colour buffer, blended, alpha kept. It outputs the change the objects make to the
+// light the real surface receives, from every light with its visibility and the SH ambient with
+// the objects' occlusion:
 //   E_un = Σ E_k(p)·max(n·l_k,0) + E_sh,   E_oc = Σ E_k(p)·max(n·l_k,0)·vis_k + E_sh,occluded.
-// - ratio (Debevec's differential rendering in ratio form): E_oc / E_un. The surface's albedo
-//   and the camera's exposure cancel; the ambient share of the model is kept.
-// - differential: 1 − ρ/π · (E_un − E_oc) / L_camera: the same change, taken against the
-//   camera's own radiance through the catcher's albedo ρ (right when ρ and the exposure are
-//   known, and when the panorama's ambient is not the floor's).
+// - ratio (Debevec's differential rendering in ratio form), multiplied in: E_oc / E_un. The
+//   surface's albedo and the camera's exposure cancel; the ambient share of the model is kept.
+// - differential, added: −ρ/π · (E_un − E_oc), the camera's radiance less what the surface of
+//   albedo ρ no longer reflects (right when ρ and the exposure are known, and when the
+//   panorama's ambient is not what the floor receives). ArCompositor clamps the sum at 0.
 #include "common.glsl"
 
 uniform float u_shadow_opacity;
 #ifdef COMPOSITE
 uniform vec3 u_albedo;
 uniform bool u_differential;
-uniform sampler2D u_camera_frame; // the camera frame (linear), kCompositeFrameTextureUnit
-uniform vec2 u_viewport_size;
 #endif
 
 void main()
@@ -42,16 +40,11 @@ void main()
         e_un += e;
         e_oc += e * lightVisibility(k, p);
     }
-    vec3 change = e_un - e_oc; // exactly 0 where nothing is in the way
-    vec3 ratio;
-    if (u_differential) {
-        vec3 camera = texture2D(u_camera_frame, gl_FragCoord.xy / u_viewport_size).rgb;
-        ratio = vec3(1.0) - u_albedo / PI * change / max(camera, vec3(1e-6));
-    } else {
-        ratio = vec3(1.0) - change / max(e_un, vec3(1e-12));
-    }
-    ratio = mix(vec3(1.0), clamp(ratio, 0.0, 1.0), u_shadow_opacity);
-    gl_FragColor = vec4(ratio, 1.0);
+    vec3 change = u_shadow_opacity * max(e_un - e_oc, vec3(0.0)); // exactly 0 where nothing is in the way
+    if (u_differential)
+        gl_FragColor = vec4(-u_albedo / PI * change, 1.0);
+    else
+        gl_FragColor = vec4(vec3(1.0) - change / max(e_un, vec3(1e-12)), 1.0);
 #else
     gl_FragColor = vec4(0.0, 0.0, 0.0, u_shadow_opacity * (1.0 - mappedLightsVisibility(v_world_position)));
 #endif

@@ -1,7 +1,7 @@
 # The one light schema of docs/lights.md, written by `lumis lights --json`, every frame of
 # `lumis live` and the estimate of `lumis render`. Included by check_lights_cli.cmake,
 # check_live_cli.cmake and check_outputs_cli.cmake; it defines, it runs nothing.
-set(LUMIS_LIGHT_FIELDS id direction azimuth_deg elevation_deg color intensity relative_intensity irradiance
+set(LUMIS_LIGHT_FIELDS placement distance_m position id direction azimuth_deg elevation_deg color intensity relative_intensity irradiance
     irradiance_rgb solid_angle_sr angular_radius_deg shadow_softness saturated)
 
 # expect_light_schema(JSON WHAT PATH...): the light at PATH in JSON has exactly the schema's

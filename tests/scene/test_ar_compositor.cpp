@@ -52,7 +52,6 @@ struct CompositeScene {
         // The floor as SceneView makes it: lambert with the catcher's albedo.
         lumis::applyParameters(*floor->getOrCreateStateSet(), lambert,
                                lumis::resolveParameters(lambert, {{"albedo", {floor_albedo, floor_albedo, floor_albedo}}}, "floor"));
-        rig->addChild(compositor.background());
         compositor.receivers()->addChild(floor);
         rig->addChild(compositor.receivers());
         sphere = lumis::loadGltf(std::string(LUMIS_DATA_DIR) + "/models/sphere.glb");

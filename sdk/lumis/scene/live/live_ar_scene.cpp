@@ -99,11 +99,10 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
         throw Error((document.file().empty() ? std::string("the scene document") : document.file()) + ": no material '" +
                     kCatcherMaterial + "' in " + document.materialsFolder() + " to composite the AR frame with");
     s.compositor = std::make_unique<ArCompositor>(*s.renderer, catcher->second);
-    // The camera frame, the real floor over it (it receives the objects' shadows and
-    // occlusion: ArCompositor), then the document's nodes.
+    // The real floor (it receives the objects' shadows and occlusion over the camera frame:
+    // ArCompositor), then the document's nodes, under the shadow maps.
     s.shadows = new ShadowMaps(s.rig.get());
     s.rig->addChild(s.shadows);
-    s.shadows->addChild(s.compositor->background());
     s.compositor->receivers()->addChild(s.view->realRoot());
     s.shadows->addChild(s.compositor->receivers());
     s.shadows->addChild(s.view->virtualRoot());

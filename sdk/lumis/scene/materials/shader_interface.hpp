@@ -30,7 +30,6 @@ inline constexpr unsigned kMetallicRoughnessTextureUnit = 3; // glTF metallic (B
 inline constexpr unsigned kEnvironmentTextureUnit = 4;       // environment cube + prefiltered mips
 inline constexpr unsigned kLocalSampleTextureUnit = 5;       // the object's local sample (IBL_LOCAL)
 inline constexpr unsigned kVideoBackgroundTextureUnit = 0;   // the camera frame (VideoBackground's own program)
-inline constexpr unsigned kCompositeFrameTextureUnit = 6;    // the camera frame again, for the catcher's COMPOSITE variant
 
 inline constexpr const char* kBaseColorSampler = "u_base_color_map";                // glTF loader; applyParameters (white)
 inline constexpr const char* kShadowMapSampler = "u_shadow_atlas";                  // ShadowMaps: raw depths, compares in shadows.glsl
@@ -39,7 +38,6 @@ inline constexpr const char* kMetallicRoughnessSampler = "u_metallic_roughness_m
 inline constexpr const char* kEnvironmentSampler = "u_environment";                 // EnvironmentProbe
 inline constexpr const char* kLocalSampleSampler = "u_local_sample";                // LocalProbe
 inline constexpr const char* kVideoSampler = "u_video";                             // VideoBackground
-inline constexpr const char* kCompositeFrameSampler = "u_camera_frame";             // ArCompositor (shadow_catcher COMPOSITE)
 
 // ---- Uniforms the SDK sets (besides the samplers), with who sets them
 inline constexpr const char* kLightCountUniform = "u_light_count";           // LightRig: int, lights in use
@@ -61,7 +59,6 @@ inline constexpr const char* kCameraPositionUniform = "u_camera_position";   // 
 inline constexpr const char* kOccluderCountUniform = "u_occluder_count";     // LiveArScene: int, spheres in use
 inline constexpr const char* kOccluderUniform = "u_occluder";                // LiveArScene: vec4[kMaxOccluders], world centre, radius
 inline constexpr const char* kOccluderAlbedoUniform = "u_occluder_albedo";   // LiveArScene: float[kMaxOccluders], mean albedo
-inline constexpr const char* kViewportSizeUniform = "u_viewport_size";       // LiveArScene: vec2, the render's pixels (the catcher reads the frame)
 inline constexpr const char* kLinearOutputUniform = "u_linear_output";       // LiveArScene: bool, linear float output
 inline constexpr const char* kBaseColorUniform = "u_base_color";             // glTF loader: vec4, linear
 inline constexpr const char* kMetallicUniform = "u_metallic";                // glTF loader: float
@@ -110,7 +107,6 @@ inline constexpr ShaderSampler kShaderSamplers[] = {
     {kEnvironmentSampler, kEnvironmentTextureUnit, "samplerCube"},
     {kLocalSampleSampler, kLocalSampleTextureUnit, "sampler2D"},
     {kVideoSampler, kVideoBackgroundTextureUnit, "sampler2D"},
-    {kCompositeFrameSampler, kCompositeFrameTextureUnit, "sampler2D"},
 };
 
 // The samplers a material's texture slot may name (materials/*.json "textures"): the surface
@@ -144,7 +140,6 @@ inline constexpr ShaderUniform kShaderUniforms[] = {
     {kOccluderCountUniform, "int", nullptr},
     {kOccluderUniform, "vec4", "LUMIS_MAX_OCCLUDERS"},
     {kOccluderAlbedoUniform, "float", "LUMIS_MAX_OCCLUDERS"},
-    {kViewportSizeUniform, "vec2", nullptr},
     {kLinearOutputUniform, "bool", nullptr},
     {kBaseColorUniform, "vec4", nullptr},
     {kMetallicUniform, "float", nullptr},

@@ -1,8 +1,7 @@
 #pragma once
 // The AR camera frame behind everything: a full-view quad drawn first (its own orthographic
-// camera, no depth writes) with one texture that update() refreshes in place. On-screen AR views
-// draw it opaque; the compositor (ArCompositor) draws it with alpha 0, so that the frame's alpha
-// is the virtual objects' coverage, and reads the same texture in the catcher.
+// camera, no depth writes) with one texture that update() refreshes in place. For on-screen AR
+// views; the offscreen compositor copies the frame into its colour buffer instead (ArCompositor).
 #include <opencv2/core/mat.hpp>
 #include <osg/Camera>
 #include <osg/Texture2D>
@@ -18,8 +17,6 @@ public:
 
     // 8-bit sRGB RGB (or float linear RGB) frame, top row first.
     void update(const cv::Mat& frame);
-    // The frame as a texture (on kVideoBackgroundTextureUnit here), for whoever else reads it.
-    osg::Texture2D* texture() { return texture_.get(); }
 
 private:
     osg::ref_ptr<osg::Texture2D> texture_;

@@ -136,6 +136,7 @@ std::string compileLogs(const osg::Program& program, osg::State& state) {
 
 struct OffscreenRenderer::Impl {
     enum class Target { Rgba8, RgbaFloat };
+    class UploadBackground;
 
     Impl(int w, int h);
     cv::Mat render(Target target);
@@ -153,6 +154,7 @@ struct OffscreenRenderer::Impl {
     osg::ref_ptr<osg::Texture2D> depth_storage;
     osg::ref_ptr<osgViewer::Viewer> viewer;
     Target attached = Target::Rgba8;
+    cv::Mat background; // bottom row first, as GL stores it; empty: clear
     RenderTiming timing;
     // Programs already compiled and linked here (observed: a freed one's address may come back).
     std::map<const osg::Program*, osg::observer_ptr<osg::Program>> checked_programs;
@@ -232,6 +234,35 @@ void OffscreenRenderer::Impl::checkPrograms() {
     }
 }
 
+// Copies the background into the float colour target before the scene is drawn (the camera then
+// clears depth only).
+class OffscreenRenderer::Impl::UploadBackground : public osg::Camera::DrawCallback {
+public:
+    explicit UploadBackground(Impl& impl) : impl_(impl) {}
+    void operator()(osg::RenderInfo& info) const override;
+
+private:
+    Impl& impl_;
+};
+
+void OffscreenRenderer::Impl::UploadBackground::operator()(osg::RenderInfo& info) const {
+    if (impl_.background.empty() || impl_.attached != Target::RgbaFloat) return;
+    osg::State& state = *info.getState();
+    osg::Texture2D& target = *impl_.rgba_float_storage;
+    osg::Texture::TextureObject* object = target.getTextureObject(state.getContextID());
+    if (object == nullptr) { // first frame: let OSG allocate the storage
+        target.apply(state);
+        object = target.getTextureObject(state.getContextID());
+        if (object == nullptr) return;
+    }
+    GLint bound = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
+    glBindTexture(GL_TEXTURE_2D, object->id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, impl_.width, impl_.height, GL_RGBA, GL_FLOAT, impl_.background.data);
+    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(bound)); // OSG's state tracking stays right
+}
+
 void OffscreenRenderer::Impl::attach(Target target) {
     if (target == attached) return;
     osg::Camera* camera = viewer->getCamera();
@@ -245,6 +276,9 @@ void OffscreenRenderer::Impl::attach(Target target) {
 cv::Mat OffscreenRenderer::Impl::render(Target target) {
     context.makeCurrent(); // another renderer on this thread may have bound its own
     attach(target);
+    // A float frame over a background: the colour buffer is the background, not cleared.
+    const bool keep_colour = target == Target::RgbaFloat && !background.empty();
+    viewer->getCamera()->setClearMask(keep_colour ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     TimedReadbackImage& image = target == Target::Rgba8 ? *rgba8 : *rgba_float;
     const unsigned reads_before = image.reads;
 
@@ -314,6 +348,19 @@ void OffscreenRenderer::setCamera(const osg::Matrixd& view, const osg::Matrixd& 
 
 void OffscreenRenderer::setClearColor(const osg::Vec4& rgba) {
     impl_->viewer->getCamera()->setClearColor(rgba);
+}
+
+void OffscreenRenderer::setFloatBackground(const cv::Mat& rgba) {
+    osg::Camera* camera = impl_->viewer->getCamera();
+    if (rgba.empty()) {
+        impl_->background.release();
+        return;
+    }
+    if (rgba.type() != CV_32FC4 || rgba.cols != impl_->width || rgba.rows != impl_->height)
+        throw Error("OffscreenRenderer: the background must be CV_32FC4 of " + std::to_string(impl_->width) + "x" +
+                    std::to_string(impl_->height));
+    cv::flip(rgba, impl_->background, 0);
+    if (!camera->getPreDrawCallback()) camera->setPreDrawCallback(new Impl::UploadBackground(*impl_));
 }
 
 cv::Mat OffscreenRenderer::renderRgba8() { return impl_->render(Impl::Target::Rgba8); }
