@@ -9,6 +9,8 @@
 #include <lumis/scene/live/still_frame.hpp>
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -52,22 +54,28 @@ TEST(ArScene, RendersThePathTracedRoomsObjectAndShadow)
     const cv::Mat truth_shadow = cv::imread(data + "shadow_region.png", cv::IMREAD_GRAYSCALE) > 127;
     const double shadow_iou = m::maskIou(truth_shadow, our_shadow);
     record("shadow_region_iou", shadow_iou);
-    EXPECT_GT(shadow_iou, 0.6);
+    EXPECT_GT(shadow_iou, 0.8); // issue 15's target (0.71 with a directional lamp and three passes)
 
     // The umbra: our floor's ratio over the reference's umbra core (its ratio < 0.5, off the object),
     // the reference's ratio being its frame with the object over the camera frame, by the same rule.
-    // Recorded as the baseline for issue 15's "within 10 %" (not asserted yet).
+    // The sample composites differentially (its scene file says why); the ratio form is measured
+    // too, and recorded: on this reference it carries the panorama's larger ambient into the umbra.
     const cv::Mat traced_ratio = m::shadowRatio(traced, camera);
     const double umbra_ours = m::umbraRatio(ours_ratio, traced_ratio, truth_mask);
     const double umbra_traced = m::umbraRatio(traced_ratio, traced_ratio, truth_mask);
     record("umbra_ratio", umbra_ours);
     record("umbra_ratio_reference", umbra_traced);
     record("umbra_ratio_relative_error", umbra_ours / umbra_traced - 1.0);
+    EXPECT_LT(std::abs(umbra_ours / umbra_traced - 1.0), 0.10); // issue 15's target
+    lumis::ArScene ratio_scene = scene;
+    ratio_scene.catcher_composite = lumis::CompositeForm::Ratio;
+    const cv::Mat ratio_form = m::shadowRatio(lumis::renderArScene(ratio_scene).composite, camera);
+    record("umbra_ratio_relative_error_ratio_form", m::umbraRatio(ratio_form, traced_ratio, truth_mask) / umbra_traced - 1.0);
 
     // The shadow's direction in the image: from the object's centroid to the shadow's centroid.
     const double angle = m::angleBetweenDeg(m::shadowOffset(truth_mask, our_shadow), m::shadowOffset(truth_mask, truth_shadow));
     record("shadow_direction_error_deg", angle);
-    EXPECT_LT(angle, 3.0);
+    EXPECT_LT(angle, 2.0); // issue 15's target, with the lamp's distance pinned in the scene file
 
     // The whole frame against the path-traced frame with the object (linear, relative to the
     // reference's mean luminance over each region).
@@ -79,8 +87,11 @@ TEST(ArScene, RendersThePathTracedRoomsObjectAndShadow)
     record("shadow_relative_error", shadow.absolute_relative);
     record("shadow_signed_relative_error", shadow.signed_relative);
     record("frame_mean_abs_difference", frame.absolute_relative);
+    // The object is ~20 % brighter than the reference: its ambient. The path tracer cut the
+    // bounces (2 diffuse, clamped), so the panorama shows 1.3× the indirect light the AR frame's
+    // surfaces receive (docs/rendering.md, "Against the path tracer"). Not issue 15's 10 %.
     EXPECT_LT(object.absolute_relative, 0.25);
-    EXPECT_LT(shadow.absolute_relative, 0.6); // measured 0.53: our umbra is too dark (see docs/rendering.md)
+    EXPECT_LT(shadow.absolute_relative, 0.2); // 0.53 with three passes and a directional lamp
 }
 
 } // namespace

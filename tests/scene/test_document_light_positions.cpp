@@ -161,3 +161,38 @@ TEST_F(LightPositionsFile, AnArSceneFileCarriesPinsAndThePanoramaPosition)
 }
 
 } // namespace
+
+// settings.catcher.composite: "ratio" (the default, left out on save) or "differential".
+TEST(CatcherComposite, TheFormIsReadWrittenBackAndADefaultStaysAbsent)
+{
+    lumis::test::TempDir dir{"lumis_catcher_composite_"};
+    fs::copy_file(fs::path(LUMIS_DATA_DIR) / "ar/ar_room_warm_lamp_pano.exr", dir.file("pano.exr"));
+    const auto write = [&](const std::string& catcher) {
+        std::ofstream(dir.file("scene.json")) << R"({"lumis_scene": 1, "settings": {"panorama": "pano.exr", "catcher": )"
+                                              << catcher << R"(}, "nodes": []})";
+        return dir.file("scene.json");
+    };
+    const SceneDocument differential = loadSceneDocument(write(R"({"albedo": [0.5, 0.5, 0.5], "composite": "differential"})"), kMaterials);
+    EXPECT_EQ(differential.settings().catcher_composite, CompositeForm::Differential);
+    const std::string json = sceneDocumentJson(differential, dir.path().string());
+    EXPECT_TRUE(contains(json, "\"composite\": \"differential\"")) << json;
+    saveSceneDocument(differential, dir.file("saved.json"));
+    EXPECT_TRUE(loadSceneDocument(dir.file("saved.json"), kMaterials).settings() == differential.settings());
+
+    const SceneDocument ratio = loadSceneDocument(write(R"({"composite": "ratio"})"), kMaterials);
+    EXPECT_EQ(ratio.settings().catcher_composite, CompositeForm::Ratio);
+    EXPECT_FALSE(contains(sceneDocumentJson(ratio), "composite"));
+    EXPECT_EQ(loadSceneDocument(write(R"({"z": 0})"), kMaterials).settings().catcher_composite, CompositeForm::Ratio);
+
+    for (const char* bad : {R"({"composite": "multiply"})", R"({"composite": 1})"}) {
+        const std::string error = errorOf([&] { loadSceneDocument(write(bad), kMaterials); });
+        EXPECT_TRUE(contains(error, "$.settings.catcher.composite: expected \"ratio\" or \"differential\", not ")) << error;
+    }
+}
+
+TEST(CatcherComposite, TheArSampleCompositesDifferentially)
+{
+    const ArScene scene = loadArScene(std::string(LUMIS_SOURCE_DIR) + "/samples/ar_room/scene.json", kMaterials);
+    EXPECT_EQ(scene.catcher_composite, CompositeForm::Differential);
+    EXPECT_EQ(sceneDocumentOf(scene).settings().catcher_composite, CompositeForm::Differential);
+}

@@ -93,6 +93,8 @@ json settingsJson(const SceneSettings& s, const Writer& w)
         j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
                        {"R", rows}, {"t", vec3(c.translation)}};
     j["catcher"] = {{"z", s.catcher_z}, {"size", s.catcher_size}, {"albedo", vec3(s.catcher_albedo.rgb)}};
+    if (s.catcher_composite != CompositeForm::Ratio) // the default is left out
+        j["catcher"]["composite"] = toString(s.catcher_composite);
     const EstimateSettings& e = s.estimate;
     j["estimate"] = {{"filter_lights", e.filter_lights}, {"detection_width", e.detection_width}, {"cube_face_size", e.cube_face_size}};
     if (e.detection_ratio)

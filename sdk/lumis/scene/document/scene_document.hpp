@@ -8,6 +8,7 @@
 // (document/commands.hpp): SceneDocument::apply runs one unrecorded (a script at play time), a
 // CommandStack runs it with undo/redo. Every change is announced to the listeners with what it
 // touched, so a view updates only that.
+#include <lumis/core/composite/shadow_ratio.hpp>
 #include <lumis/core/lights/light_pins.hpp>
 #include <lumis/core/spatial/pinhole_camera.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
@@ -133,6 +134,10 @@ struct SceneSettings {
     double catcher_z = 0.0;      // the real floor: the plane z = catcher_z (the shadow catcher)
     double catcher_size = 8.0;   // metres, > 0
     Colour catcher_albedo{glm::dvec3(0.5)};
+    // How the objects' shadows go into the camera frame over the floor (shadow_ratio.hpp): ratio
+    // needs no albedo and ignores an exposure mismatch; differential trusts catcher_albedo and the
+    // camera's light level ("composite": "ratio" | "differential" in the file).
+    CompositeForm catcher_composite = CompositeForm::Ratio;
     std::string real_mesh;       // optional real-scene geometry (.ply/.obj/.off); empty if none
     std::string materials;       // material folder, relative to the scene's folder (empty: the default)
     // Where the 360° camera stood when it captured settings.panorama (world, metres). A light

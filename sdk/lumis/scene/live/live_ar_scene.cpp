@@ -99,6 +99,7 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
         throw Error((document.file().empty() ? std::string("the scene document") : document.file()) + ": no material '" +
                     kCatcherMaterial + "' in " + document.materialsFolder() + " to composite the AR frame with");
     s.compositor = std::make_unique<ArCompositor>(*s.renderer, catcher->second);
+    s.compositor->setForm(document.settings().catcher_composite);
     // The real floor (it receives the objects' shadows and occlusion over the camera frame:
     // ArCompositor), then the document's nodes, under the shadow maps.
     s.shadows = new ShadowMaps(s.rig.get());
@@ -113,7 +114,10 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
         // A new camera in the settings moves the view's camera (a tracked pose moves it again
         // on the next tracked frame).
         s.subscription = follow->subscribe([impl = impl_.get(), this](const Change& change) {
-            if (change.kind != ChangeKind::Settings || sameCamera(impl->doc->settings().camera, impl->settings_camera))
+            if (change.kind != ChangeKind::Settings)
+                return;
+            impl->compositor->setForm(impl->doc->settings().catcher_composite);
+            if (sameCamera(impl->doc->settings().camera, impl->settings_camera))
                 return;
             impl->settings_camera = impl->doc->settings().camera;
             setCamera(impl->settings_camera);

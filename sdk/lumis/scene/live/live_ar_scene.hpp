@@ -71,8 +71,9 @@ public:
     cv::Mat renderModel(RenderQuality quality = RenderQuality::Full);
 
     // How the floor's shadow factor is formed (lumis/core/composite/shadow_ratio.hpp): the ratio
-    // of occluded to unoccluded irradiance (the default), or differential through the catcher's
-    // albedo and the camera's radiance.
+    // of occluded to unoccluded irradiance, or differential through the catcher's albedo and the
+    // camera's radiance. The document's settings.catcher.composite sets it (and again whenever
+    // the settings change).
     void setCompositeForm(CompositeForm form);
     CompositeForm compositeForm() const;
 

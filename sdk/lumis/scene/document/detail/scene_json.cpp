@@ -226,7 +226,7 @@ PinholeCamera SceneJson::camera(const std::string& path, const json& cam) const
 
 void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s) const
 {
-    constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo"};
+    constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo", "composite"};
     checkKeys(j, path, kCatcherKeys);
     if (const json* v = optional(j, "z"))
         s.catcher_z = number(path + ".z", *v);
@@ -234,6 +234,15 @@ void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s
         s.catcher_size = number(path + ".size", *v);
     if (const json* v = optional(j, "albedo"))
         s.catcher_albedo.rgb = vec3(path + ".albedo", *v);
+    if (const json* v = optional(j, "composite")) {
+        const std::string form = v->is_string() ? v->get<std::string>() : std::string();
+        if (form == "ratio")
+            s.catcher_composite = CompositeForm::Ratio;
+        else if (form == "differential")
+            s.catcher_composite = CompositeForm::Differential;
+        else
+            fail(path + ".composite", "expected \"ratio\" or \"differential\", not " + v->dump());
+    }
 }
 
 namespace {
