@@ -7,6 +7,7 @@
 #include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/composite/ar_compositor.hpp>
 #include <lumis/scene/composite/occluder_spheres.hpp>
+#include <lumis/scene/composite/receiver_region.hpp>
 #include <lumis/scene/document/commands.hpp>
 #include <lumis/scene/document/document_file.hpp>
 #include <lumis/scene/document/scene_document.hpp>

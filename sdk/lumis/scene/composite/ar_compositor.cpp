@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <osg/BlendFunc>
+#include <osg/Scissor>
 
 #include <algorithm>
 #include <chrono>
@@ -46,7 +47,17 @@ ArCompositor::ArCompositor(OffscreenRenderer& renderer, const MaterialDefinition
     composite_state_->setRenderBinDetails(kReceiverBin, "RenderBin", osg::StateSet::OVERRIDE_RENDERBIN_DETAILS);
     differential_ = new osg::Uniform((std::string(kParameterUniformPrefix) + "differential").c_str(), false);
     composite_state_->addUniform(differential_);
+    scissor_ = new osg::Scissor(0, 0, renderer.width(), renderer.height());
+    composite_state_->setAttributeAndModes(scissor_, forced);
     setForm(form_);
+}
+
+void ArCompositor::setRegion(const std::optional<ScreenRect>& region)
+{
+    if (region)
+        scissor_->setScissor(region->x, region->y, region->width, region->height);
+    else
+        scissor_->setScissor(0, 0, renderer_.width(), renderer_.height());
 }
 
 ArCompositor::~ArCompositor() = default;
@@ -75,10 +86,7 @@ ArFrame ArCompositor::render(const cv::Mat& camera)
         throw Error("AR compositor: the camera frame must be linear float RGB of " + std::to_string(renderer_.width()) +
                     "x" + std::to_string(renderer_.height()));
     const auto start = std::chrono::steady_clock::now();
-    cv::cvtColor(camera, background_, cv::COLOR_RGB2RGBA);
-    cv::Mat alpha(camera.size(), CV_32FC1, cv::Scalar(0.0));
-    cv::insertChannel(alpha, background_, 3);
-    renderer_.setFloatBackground(background_);
+    renderer_.setFloatBackground(camera, 0.0f);
     setEnabled(true);
     cv::Mat rgba;
     try {
@@ -93,12 +101,21 @@ ArFrame ArCompositor::render(const cv::Mat& camera)
     ArFrame frame;
     frame.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const auto split_start = std::chrono::steady_clock::now();
-    cv::Mat channels[4];
-    cv::split(rgba, channels);
-    cv::merge(channels, 3, frame.composite);
-    // The differential form subtracts: where the model takes more light than the camera saw, 0.
-    frame.composite = cv::max(frame.composite, 0.0);
-    frame.mask = channels[3];
+    // One pass: RGB (the differential form subtracts: where the model takes more light than the
+    // camera saw, 0) and alpha apart.
+    frame.composite.create(rgba.size(), CV_32FC3);
+    frame.mask.create(rgba.size(), CV_32FC1);
+    for (int y = 0; y < rgba.rows; ++y) {
+        const float* in = rgba.ptr<float>(y);
+        float* rgb = frame.composite.ptr<float>(y);
+        float* coverage = frame.mask.ptr<float>(y);
+        for (int x = 0; x < rgba.cols; ++x, in += 4, rgb += 3) {
+            rgb[0] = std::max(in[0], 0.0f);
+            rgb[1] = std::max(in[1], 0.0f);
+            rgb[2] = std::max(in[2], 0.0f);
+            coverage[x] = in[3];
+        }
+    }
     frame.composite_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - split_start).count();
     return frame;
 }

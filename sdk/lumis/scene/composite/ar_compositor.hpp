@@ -7,6 +7,7 @@
 // ρ/π·(E_un − E_oc) (differential) — and the virtual objects over both (alpha 1). One render, one
 // readback: RGB is the composite, alpha the objects' coverage.
 #include <lumis/core/composite/shadow_ratio.hpp>
+#include <lumis/scene/composite/receiver_region.hpp>
 #include <lumis/scene/materials/material_definition.hpp>
 #include <lumis/scene/render/offscreen_renderer.hpp>
 
@@ -16,6 +17,7 @@
 
 namespace osg {
 class BlendFunc;
+class Scissor;
 }
 
 namespace lumis {
@@ -42,6 +44,10 @@ public:
     void setForm(CompositeForm form);
     CompositeForm form() const { return form_; }
 
+    // Where the receivers are drawn (receiverRegion): a scissor rectangle, nullopt for the whole
+    // view (the default). Beyond it the frame stays the camera's.
+    void setRegion(const std::optional<ScreenRect>& region);
+
     // Off: the receivers draw with their own materials over the clear colour (an editor's free
     // camera: the modelled real scene, no frame to composite over). render() switches it on
     // for its pass.
@@ -55,9 +61,9 @@ private:
     osg::ref_ptr<osg::Group> receivers_;
     osg::ref_ptr<osg::StateSet> composite_state_;
     osg::ref_ptr<osg::BlendFunc> blend_;
+    osg::ref_ptr<osg::Scissor> scissor_;
     osg::ref_ptr<osg::Uniform> differential_;
     CompositeForm form_ = CompositeForm::Ratio;
-    cv::Mat background_; // the frame with alpha 0, reused
 };
 
 } // namespace lumis

@@ -4,6 +4,7 @@
 #include <lumis/core/image/color.hpp>
 #include <lumis/scene/ar/ar_scene_document.hpp>
 #include <lumis/scene/composite/occluder_spheres.hpp>
+#include <lumis/scene/composite/receiver_region.hpp>
 #include <lumis/scene/materials/shader_interface.hpp>
 #include <lumis/scene/nodes/environment_probe.hpp>
 #include <lumis/scene/nodes/light_rig.hpp>
@@ -48,6 +49,7 @@ struct LiveArScene::Impl {
     unsigned long long lights_version = 0; // of the virtual lights in `merged`
     bool rig_fed = false;
     unsigned long long occluders_version = ~0ull; // the view's, when the occluder spheres were taken
+    std::vector<OccluderSphere> occluders;
     cv::Mat frame_linear;
     cv::Mat srgb_lut;
 };
@@ -200,7 +202,8 @@ void LiveArScene::prepareRender(RenderQuality quality)
         feedRig();
     // The objects moved, appeared, went or changed model: the ambient occlusion's spheres again.
     if (s.view->lightsVersion() != s.occluders_version) {
-        setOccluderUniforms(*s.rig->getOrCreateStateSet(), occluderSpheres(*s.view->virtualRoot(), kMaxOccluders));
+        s.occluders = occluderSpheres(*s.view->virtualRoot(), kMaxOccluders);
+        setOccluderUniforms(*s.rig->getOrCreateStateSet(), s.occluders);
         s.occluders_version = s.view->lightsVersion();
     }
     // What casts moved, appeared or went: the shadow maps are drawn again.
@@ -209,6 +212,30 @@ void LiveArScene::prepareRender(RenderQuality quality)
         return;
     s.quality = quality;
     s.shadows->setTileSize(quality == RenderQuality::Interactive ? kInteractiveShadowMapSize : 0);
+}
+
+// The part of the view where the objects can change the floor, under every light the rig draws
+// (each may get a shadow map this frame).
+std::optional<ScreenRect> LiveArScene::receiverRegion()
+{
+    Impl& s = *impl_;
+    s.rig->applyPending(); // this frame's lights (the update traversal finds nothing left to apply)
+    std::vector<RegionLight> lights;
+    for (int k = 0; k < LightRig::kMaxLights; ++k) {
+        if (!s.rig->slotActive(k))
+            continue;
+        RegionLight l;
+        l.positioned = s.rig->slotPositioned(k);
+        l.position = s.rig->slotPosition(k);
+        l.direction = s.rig->slotDirection(k);
+        l.angular_radius_rad = s.rig->slotAngularRadius(k);
+        lights.push_back(l);
+    }
+    osg::Matrixd view, projection;
+    cameraMatrices(s.camera, s.renderer->width(), s.renderer->height(), view, projection);
+    const SceneSettings& settings = s.doc->settings();
+    return lumis::receiverRegion(s.occluders, lights, settings.catcher_z, settings.catcher_size / 2.0, view * projection,
+                                 s.renderer->width(), s.renderer->height());
 }
 
 cv::Mat LiveArScene::renderModel(RenderQuality quality)
@@ -239,6 +266,7 @@ ArFrame LiveArScene::render(const cv::Mat& camera_frame, RenderQuality quality)
     cv::Mat frame = s.frame_linear;
     if (frame.cols != s.renderer->width() || frame.rows != s.renderer->height())
         cv::resize(frame, frame, cv::Size(s.renderer->width(), s.renderer->height()), 0, 0, cv::INTER_AREA);
+    s.compositor->setRegion(receiverRegion());
     return s.compositor->render(frame);
 }
 

@@ -11,6 +11,7 @@
 #include <lumis/scene/document/scene_document.hpp>
 
 #include <memory>
+#include <optional>
 
 namespace osg {
 class Group;
@@ -92,6 +93,7 @@ private:
     void init(const SceneDocument& document, SceneDocument* follow, int width, int height);
     void feedRig();
     void prepareRender(RenderQuality quality); // the rig fed, the quality's shadow technique in place
+    std::optional<ScreenRect> receiverRegion();
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

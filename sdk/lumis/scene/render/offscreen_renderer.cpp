@@ -350,16 +350,27 @@ void OffscreenRenderer::setClearColor(const osg::Vec4& rgba) {
     impl_->viewer->getCamera()->setClearColor(rgba);
 }
 
-void OffscreenRenderer::setFloatBackground(const cv::Mat& rgba) {
+void OffscreenRenderer::setFloatBackground(const cv::Mat& rgb, float alpha) {
     osg::Camera* camera = impl_->viewer->getCamera();
-    if (rgba.empty()) {
+    if (rgb.empty()) {
         impl_->background.release();
         return;
     }
-    if (rgba.type() != CV_32FC4 || rgba.cols != impl_->width || rgba.rows != impl_->height)
-        throw Error("OffscreenRenderer: the background must be CV_32FC4 of " + std::to_string(impl_->width) + "x" +
+    if (rgb.type() != CV_32FC3 || rgb.cols != impl_->width || rgb.rows != impl_->height)
+        throw Error("OffscreenRenderer: the background must be CV_32FC3 of " + std::to_string(impl_->width) + "x" +
                     std::to_string(impl_->height));
-    cv::flip(rgba, impl_->background, 0);
+    // RGB → RGBA and top row first → bottom row first (GL's) in one pass.
+    impl_->background.create(rgb.rows, rgb.cols, CV_32FC4);
+    for (int y = 0; y < rgb.rows; ++y) {
+        const float* in = rgb.ptr<float>(y);
+        float* out = impl_->background.ptr<float>(rgb.rows - 1 - y);
+        for (int x = 0; x < rgb.cols; ++x, in += 3, out += 4) {
+            out[0] = in[0];
+            out[1] = in[1];
+            out[2] = in[2];
+            out[3] = alpha;
+        }
+    }
     if (!camera->getPreDrawCallback()) camera->setPreDrawCallback(new Impl::UploadBackground(*impl_));
 }
 

@@ -39,11 +39,11 @@ public:
     // World → eye and eye → clip matrices in OSG's conventions (row vectors, v * M).
     void setCamera(const osg::Matrixd& view, const osg::Matrixd& projection);
     void setClearColor(const osg::Vec4& rgba);
-    // The float target starts every frame as `rgba` (CV_32FC4 of the renderer's size, top row
-    // first: an AR camera frame) instead of the clear colour: a copy into the colour buffer, no
-    // full-screen draw. An empty Mat goes back to clearing. renderRgba8 always clears. Throws
-    // lumis::Error for another type or size.
-    void setFloatBackground(const cv::Mat& rgba);
+    // The float target starts every frame as `rgb` (CV_32FC3 linear of the renderer's size, top
+    // row first: an AR camera frame) with this alpha, instead of the clear colour: a copy into the
+    // colour buffer, no full-screen draw. An empty Mat goes back to clearing. renderRgba8 always
+    // clears. Throws lumis::Error for another type or size.
+    void setFloatBackground(const cv::Mat& rgb, float alpha = 0.0f);
 
     // Renders one frame. The image is top row first (as files and OpenCV expect). Throws
     // lumis::Error, and returns no image, when a GLSL program in the scene does not compile or
