@@ -8,6 +8,8 @@
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/live/still_frame.hpp>
 
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,10 +25,10 @@ const std::string kScene = std::string(LUMIS_SOURCE_DIR) + "/samples/ar_room/sce
 const std::string kMaterials = std::string(LUMIS_SOURCE_DIR) + "/materials";
 
 // A measure in the test's XML (RecordProperty) and in its output, where a run's log keeps it.
-void record(const char* name, double value)
+void record(const std::string& name, double value)
 {
     ::testing::Test::RecordProperty(name, std::to_string(value));
-    std::printf("ar_scene %s = %.4f\n", name, value);
+    std::printf("ar_scene %s = %.4f\n", name.c_str(), value);
 }
 
 TEST(ArScene, RendersThePathTracedRoomsObjectAndShadow)
@@ -71,6 +73,35 @@ TEST(ArScene, RendersThePathTracedRoomsObjectAndShadow)
     ratio_scene.catcher_composite = lumis::CompositeForm::Ratio;
     const cv::Mat ratio_form = m::shadowRatio(lumis::renderArScene(ratio_scene).composite, camera);
     record("umbra_ratio_relative_error_ratio_form", m::umbraRatio(ratio_form, traced_ratio, truth_mask) / umbra_traced - 1.0);
+
+    // The penumbra: 10–90 % widths on the floor, across the shadow 0.35 m from the contact and
+    // along its axis at the far end (the lamp at (-1.1, 0.3, 1.3), the sphere's contact at
+    // (0.3, 0.5, 0): data/ar's JSON in lumis axes), ours against the reference's.
+    {
+        const glm::dvec2 contact{0.3, 0.5};
+        const glm::dvec2 axis = glm::normalize(contact - glm::dvec2(-1.1, 0.3));
+        const glm::dvec2 across{-axis.y, axis.x};
+        const auto pixel = [&](glm::dvec2 q) {
+            const glm::dvec3 c = scene.camera.rotation * glm::dvec3(q, 0.0) + scene.camera.translation;
+            return cv::Point2d(scene.camera.fx * c.x / c.z + scene.camera.cx, scene.camera.fy * c.y / c.z + scene.camera.cy);
+        };
+        const auto widths = [&](glm::dvec2 from, glm::dvec2 to, const char* name) {
+            constexpr int kSamples = 161;
+            const double spacing = glm::length(to - from) / (kSamples - 1);
+            const double ours = m::penumbraWidth(m::sampleLine(ours_ratio, pixel(from), pixel(to), kSamples), spacing);
+            const double truth = m::penumbraWidth(m::sampleLine(traced_ratio, pixel(from), pixel(to), kSamples), spacing);
+            record(std::string("penumbra_") + name + "_m", ours);
+            record(std::string("penumbra_") + name + "_reference_m", truth);
+            return ours / truth - 1.0;
+        };
+        const glm::dvec2 middle = contact + 0.35 * axis;
+        const double across_error = widths(middle, middle + 0.3 * across, "across");
+        const double far_error = widths(contact + 0.3 * axis, contact + 0.75 * axis, "far_end");
+        record("penumbra_across_relative_error", across_error);
+        record("penumbra_far_end_relative_error", far_error);
+        EXPECT_LT(std::abs(across_error), 0.25); // issue 15's target (measured +8.5 %)
+        EXPECT_LT(std::abs(far_error), 0.25);    // (measured −16 %)
+    }
 
     // The shadow's direction in the image: from the object's centroid to the shadow's centroid.
     const double angle = m::angleBetweenDeg(m::shadowOffset(truth_mask, our_shadow), m::shadowOffset(truth_mask, truth_shadow));
