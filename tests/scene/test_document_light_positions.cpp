@@ -196,3 +196,30 @@ TEST(CatcherComposite, TheArSampleCompositesDifferentially)
     EXPECT_EQ(scene.catcher_composite, CompositeForm::Differential);
     EXPECT_EQ(sceneDocumentOf(scene).settings().catcher_composite, CompositeForm::Differential);
 }
+
+// settings.catcher.shadow_lights: how many lights cast shadows, 0 to 4 (default 2, left out).
+TEST(CatcherShadowLights, TheCountIsReadWrittenBackAndCheckedByPath)
+{
+    lumis::test::TempDir dir{"lumis_catcher_shadow_lights_"};
+    fs::copy_file(fs::path(LUMIS_DATA_DIR) / "ar/ar_room_warm_lamp_pano.exr", dir.file("pano.exr"));
+    const auto write = [&](const std::string& catcher) {
+        std::ofstream(dir.file("scene.json")) << R"({"lumis_scene": 1, "settings": {"panorama": "pano.exr", "catcher": )"
+                                              << catcher << R"(}, "nodes": []})";
+        return dir.file("scene.json");
+    };
+    const SceneDocument three = loadSceneDocument(write(R"({"shadow_lights": 3})"), kMaterials);
+    EXPECT_EQ(three.settings().catcher_shadow_lights, 3);
+    EXPECT_TRUE(contains(sceneDocumentJson(three), "\"shadow_lights\": 3"));
+    EXPECT_EQ(loadSceneDocument(write("{}"), kMaterials).settings().catcher_shadow_lights, kDefaultShadowLights);
+    EXPECT_FALSE(contains(sceneDocumentJson(loadSceneDocument(write("{}"), kMaterials)), "shadow_lights"));
+    for (const char* bad : {R"({"shadow_lights": 5})", R"({"shadow_lights": -1})", R"({"shadow_lights": 1.5})"}) {
+        const std::string error = errorOf([&] { loadSceneDocument(write(bad), kMaterials); });
+        EXPECT_TRUE(contains(error, "$.settings.catcher.shadow_lights: expected a whole number of lights 0 to 4")) << error;
+    }
+    SceneDocument doc = loadSceneDocument(write("{}"), kMaterials);
+    CommandStack commands{doc};
+    SceneSettings settings = doc.settings();
+    settings.catcher_shadow_lights = 9;
+    const std::string error = errorOf([&] { commands.execute(std::make_unique<SetSettings>(settings)); });
+    EXPECT_TRUE(contains(error, "catcher.shadow_lights: must be 0 to 4 lights, not 9")) << error;
+}

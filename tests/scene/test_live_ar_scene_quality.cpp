@@ -7,6 +7,9 @@
 #include <lumis/scene/ar/ar_scene.hpp>
 #include <lumis/scene/live/live_ar_scene.hpp>
 
+#include <lumis/scene/nodes/shadow_maps.hpp>
+#include <lumis/scene/live/still_frame.hpp>
+
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -100,6 +103,21 @@ TEST(LiveArSceneQuality, TheInteractivePictureIsCloseAndTheFullOneComesBackExact
     // The interactive picture is repeatable too (its technique is kept between drags).
     const lumis::ArFrame interactive_again = room.live.render(room.camera, Quality::Interactive);
     EXPECT_EQ(maxAbsDifference(interactive_again.composite, interactive.composite), 0.0);
+}
+
+TEST(LiveArSceneQuality, TheScenesShadowLightCountCapsTheMaps)
+{
+    lumis::ArScene description = lumis::loadArScene(kScene, kMaterials);
+    const cv::Mat camera = lumis::readLinearImage(description.frame).rgb;
+    LitRoom lit; // the sample as it is: its lamp casts
+    lit.live.render(lit.camera);
+    EXPECT_EQ(lit.live.shadows().mapCount(), 1);
+    description.catcher_shadow_lights = 0;
+    lumis::LiveArScene none(description, 240, 135);
+    none.setLights(lumis::renderArScene(description, 64, 36).estimate);
+    none.render(camera);
+    EXPECT_EQ(none.shadows().mapCount(), 0);
+    EXPECT_EQ(none.shadows().maxShadowedLights(), 0);
 }
 
 } // namespace

@@ -72,6 +72,7 @@ ArScene loadArScene(const std::string& path, const std::string& default_material
     scene.catcher_size = settings.catcher_size;
     scene.catcher_albedo = settings.catcher_albedo.rgb;
     scene.catcher_composite = settings.catcher_composite;
+    scene.catcher_shadow_lights = settings.catcher_shadow_lights;
     scene.materials = document.materialsFolder();
     scene.panorama_position = settings.panorama_position;
     scene.estimate = settings.estimate;

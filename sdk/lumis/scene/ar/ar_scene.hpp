@@ -46,6 +46,7 @@ struct ArScene {
     double catcher_size = 8.0;
     glm::dvec3 catcher_albedo{0.5};     // its reflectance, for differential rendering
     CompositeForm catcher_composite = CompositeForm::Ratio; // $.catcher.composite
+    int catcher_shadow_lights = kDefaultShadowLights;       // $.catcher.shadow_lights
     std::vector<SceneObject> objects;
     std::string materials;              // material folder (default: the SDK's materials/)
     // Where the 360° camera stood (world, metres); unset: kDefaultPanoramaPosition. As

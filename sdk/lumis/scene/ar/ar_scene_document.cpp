@@ -36,6 +36,7 @@ SceneDocument sceneDocumentOf(const ArScene& scene)
         settings.catcher_size = scene.catcher_size;
         settings.catcher_albedo.rgb = scene.catcher_albedo;
         settings.catcher_composite = scene.catcher_composite;
+        settings.catcher_shadow_lights = scene.catcher_shadow_lights;
         settings.panorama_position = scene.panorama_position;
         settings.estimate = scene.estimate;
         SetSettings set_settings(settings);

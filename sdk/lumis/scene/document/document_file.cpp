@@ -95,6 +95,8 @@ json settingsJson(const SceneSettings& s, const Writer& w)
     j["catcher"] = {{"z", s.catcher_z}, {"size", s.catcher_size}, {"albedo", vec3(s.catcher_albedo.rgb)}};
     if (s.catcher_composite != CompositeForm::Ratio) // the default is left out
         j["catcher"]["composite"] = toString(s.catcher_composite);
+    if (s.catcher_shadow_lights != kDefaultShadowLights)
+        j["catcher"]["shadow_lights"] = s.catcher_shadow_lights;
     const EstimateSettings& e = s.estimate;
     j["estimate"] = {{"filter_lights", e.filter_lights}, {"detection_width", e.detection_width}, {"cube_face_size", e.cube_face_size}};
     if (e.detection_ratio)

@@ -17,7 +17,7 @@ bool SceneSettings::operator==(const SceneSettings& o) const
     return same_camera && description == o.description && frame == o.frame && panorama == o.panorama &&
            panorama_calibration == o.panorama_calibration &&
            catcher_z == o.catcher_z && catcher_size == o.catcher_size && catcher_albedo == o.catcher_albedo &&
-           catcher_composite == o.catcher_composite &&
+           catcher_composite == o.catcher_composite && catcher_shadow_lights == o.catcher_shadow_lights &&
            real_mesh == o.real_mesh && materials == o.materials && panorama_position == o.panorama_position &&
            estimate == o.estimate && unknown_keys == o.unknown_keys;
 }

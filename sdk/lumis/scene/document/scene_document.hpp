@@ -125,6 +125,9 @@ struct EstimateSettings {
     bool operator==(const EstimateSettings&) const = default;
 };
 
+inline constexpr int kDefaultShadowLights = 2;
+inline constexpr int kMaxShadowLights = 4; // ShadowMaps::kMaxMaps (LUMIS_MAX_SHADOWS)
+
 struct SceneSettings {
     std::string description;
     PinholeCamera camera;        // the AR camera (OpenCV K and pose, world → camera); 0 × 0: none yet
@@ -138,6 +141,9 @@ struct SceneSettings {
     // needs no albedo and ignores an exposure mismatch; differential trusts catcher_albedo and the
     // camera's light level ("composite": "ratio" | "differential" in the file).
     CompositeForm catcher_composite = CompositeForm::Ratio;
+    // How many lights cast shadows (the strongest with ≥ 5 % of the light, ShadowMaps), 0 … 4
+    // ("shadow_lights" in the file).
+    int catcher_shadow_lights = kDefaultShadowLights;
     std::string real_mesh;       // optional real-scene geometry (.ply/.obj/.off); empty if none
     std::string materials;       // material folder, relative to the scene's folder (empty: the default)
     // Where the 360° camera stood when it captured settings.panorama (world, metres). A light

@@ -105,6 +105,7 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
     // The real floor (it receives the objects' shadows and occlusion over the camera frame:
     // ArCompositor), then the document's nodes, under the shadow maps.
     s.shadows = new ShadowMaps(s.rig.get());
+    s.shadows->setMaxShadowedLights(document.settings().catcher_shadow_lights);
     s.rig->addChild(s.shadows);
     s.compositor->receivers()->addChild(s.view->realRoot());
     s.shadows->addChild(s.compositor->receivers());
@@ -119,6 +120,7 @@ void LiveArScene::init(const SceneDocument& document, SceneDocument* follow, int
             if (change.kind != ChangeKind::Settings)
                 return;
             impl->compositor->setForm(impl->doc->settings().catcher_composite);
+            impl->shadows->setMaxShadowedLights(impl->doc->settings().catcher_shadow_lights);
             if (sameCamera(impl->doc->settings().camera, impl->settings_camera))
                 return;
             impl->settings_camera = impl->doc->settings().camera;

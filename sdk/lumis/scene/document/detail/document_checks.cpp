@@ -260,6 +260,9 @@ void checkSettings(const SceneSettings& s, bool allow_outside, const std::string
     if (!s.panorama_calibration.empty() && s.panorama.empty())
         fail(where + ".panorama_calibration", "names a dual-fisheye calibration but the scene has no 360° source (settings.panorama)");
     checkFinite(s.catcher_z, where + ".catcher.z");
+    if (s.catcher_shadow_lights < 0 || s.catcher_shadow_lights > kMaxShadowLights)
+        fail(where + ".catcher.shadow_lights",
+             "must be 0 to " + std::to_string(kMaxShadowLights) + " lights, not " + std::to_string(s.catcher_shadow_lights));
     checkFinite(s.catcher_size, where + ".catcher.size");
     if (s.catcher_size <= 0.0)
         fail(where + ".catcher.size", "must be positive, not " + number(s.catcher_size));

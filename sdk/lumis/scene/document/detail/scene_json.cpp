@@ -226,7 +226,7 @@ PinholeCamera SceneJson::camera(const std::string& path, const json& cam) const
 
 void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s) const
 {
-    constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo", "composite"};
+    constexpr std::string_view kCatcherKeys[] = {"z", "size", "albedo", "composite", "shadow_lights"};
     checkKeys(j, path, kCatcherKeys);
     if (const json* v = optional(j, "z"))
         s.catcher_z = number(path + ".z", *v);
@@ -242,6 +242,12 @@ void SceneJson::catcher(const std::string& path, const json& j, SceneSettings& s
             s.catcher_composite = CompositeForm::Differential;
         else
             fail(path + ".composite", "expected \"ratio\" or \"differential\", not " + v->dump());
+    }
+    if (const json* v = optional(j, "shadow_lights")) {
+        if (!v->is_number_integer() || v->get<long long>() < 0 || v->get<long long>() > kMaxShadowLights)
+            fail(path + ".shadow_lights", "expected a whole number of lights 0 to " + std::to_string(kMaxShadowLights) +
+                                              ", not " + v->dump());
+        s.catcher_shadow_lights = v->get<int>();
     }
 }
 
