@@ -162,16 +162,21 @@ TEST_F(LightPositionsFile, AnArSceneFileCarriesPinsAndThePanoramaPosition)
 
 } // namespace
 
+// A document with this "catcher" object in its settings (the panorama copied on first use).
+std::string catcherScene(lumis::test::TempDir& dir, const std::string& catcher)
+{
+    if (!fs::exists(dir.file("pano.exr")))
+        fs::copy_file(fs::path(LUMIS_DATA_DIR) / "ar/ar_room_warm_lamp_pano.exr", dir.file("pano.exr"));
+    std::ofstream(dir.file("scene.json")) << R"({"lumis_scene": 1, "settings": {"panorama": "pano.exr", "catcher": )" << catcher
+                                          << R"(}, "nodes": []})";
+    return dir.file("scene.json");
+}
+
 // settings.catcher.composite: "ratio" (the default, left out on save) or "differential".
 TEST(CatcherComposite, TheFormIsReadWrittenBackAndADefaultStaysAbsent)
 {
     lumis::test::TempDir dir{"lumis_catcher_composite_"};
-    fs::copy_file(fs::path(LUMIS_DATA_DIR) / "ar/ar_room_warm_lamp_pano.exr", dir.file("pano.exr"));
-    const auto write = [&](const std::string& catcher) {
-        std::ofstream(dir.file("scene.json")) << R"({"lumis_scene": 1, "settings": {"panorama": "pano.exr", "catcher": )"
-                                              << catcher << R"(}, "nodes": []})";
-        return dir.file("scene.json");
-    };
+    const auto write = [&](const std::string& catcher) { return catcherScene(dir, catcher); };
     const SceneDocument differential = loadSceneDocument(write(R"({"albedo": [0.5, 0.5, 0.5], "composite": "differential"})"), kMaterials);
     EXPECT_EQ(differential.settings().catcher_composite, CompositeForm::Differential);
     const std::string json = sceneDocumentJson(differential, dir.path().string());
@@ -201,12 +206,7 @@ TEST(CatcherComposite, TheArSampleCompositesDifferentially)
 TEST(CatcherShadowLights, TheCountIsReadWrittenBackAndCheckedByPath)
 {
     lumis::test::TempDir dir{"lumis_catcher_shadow_lights_"};
-    fs::copy_file(fs::path(LUMIS_DATA_DIR) / "ar/ar_room_warm_lamp_pano.exr", dir.file("pano.exr"));
-    const auto write = [&](const std::string& catcher) {
-        std::ofstream(dir.file("scene.json")) << R"({"lumis_scene": 1, "settings": {"panorama": "pano.exr", "catcher": )"
-                                              << catcher << R"(}, "nodes": []})";
-        return dir.file("scene.json");
-    };
+    const auto write = [&](const std::string& catcher) { return catcherScene(dir, catcher); };
     const SceneDocument three = loadSceneDocument(write(R"({"shadow_lights": 3})"), kMaterials);
     EXPECT_EQ(three.settings().catcher_shadow_lights, 3);
     EXPECT_TRUE(contains(sceneDocumentJson(three), "\"shadow_lights\": 3"));
