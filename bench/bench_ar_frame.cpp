@@ -2,8 +2,10 @@
 // rendered by LiveArScene in one pass (docs/rendering.md, "Speed"). Static: nothing moves, the
 // shadow maps are reused; moving light: the lamp turns 1° a frame, so its map is drawn every
 // frame; interactive: the editor's 512² tiles. Counters: the pass split into upload + draw and
-// readback, and the maps drawn per frame. BM_ArFrameUpload is the frame's upload alone
-// (the background without anything over it), the floor of what any AR frame costs.
+// readback, and the maps drawn per frame. BM_EmptyFrame (nothing drawn) is the floor of any
+// frame. The figures of docs/rendering.md: one benchmark per process,
+// `bench_ar_frame --benchmark_filter=Static --benchmark_min_time=2` (a second renderer in the same
+// process, as BM_EmptyFrame makes, slowed the next ones down).
 #include <lumis/core/image/image_io.hpp>
 #include <lumis/core/pipeline/frame_pipeline.hpp>
 #include <lumis/scene/ar/ar_scene.hpp>
@@ -106,11 +108,11 @@ void BM_EmptyFrame(benchmark::State& state)
         benchmark::DoNotOptimize(renderer.renderRgbaFloat().data);
 }
 
-BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_ArFrameStatic)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_ArFrameMovingLight)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_ArFrameInteractive)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_ArFrameModel)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EmptyFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ArFrameStatic)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ArFrameMovingLight)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ArFrameInteractive)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ArFrameModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 } // namespace
 

@@ -53,6 +53,7 @@ smoke() {
 smoke build/bench/bench_lights --benchmark_filter='/1024/'
 smoke build/bench/bench_pipeline --benchmark_filter='scene:0/moving:1/mjpeg:0'
 smoke build/bench/bench_stitch --benchmark_filter='1024'
+smoke build/bench/bench_ar_frame --benchmark_filter='Static|MovingLight'
 # Every loader and decoder of outside input under libFuzzer + ASan + UBSan (docs/fuzzing.md).
 tools/fuzz.sh ci 5
 echo "lumis: all tests passed"
