@@ -50,6 +50,7 @@ struct LiveArScene::Impl {
     bool rig_fed = false;
     unsigned long long occluders_version = ~0ull; // the view's, when the occluder spheres were taken
     std::vector<OccluderSphere> occluders;
+    std::vector<RegionLight> region_lights; // reused each frame
     cv::Mat frame_linear;
     cv::Mat srgb_lut;
 };
@@ -222,7 +223,8 @@ std::optional<ScreenRect> LiveArScene::receiverRegion()
 {
     Impl& s = *impl_;
     s.rig->applyPending(); // this frame's lights (the update traversal finds nothing left to apply)
-    std::vector<RegionLight> lights;
+    std::vector<RegionLight>& lights = s.region_lights;
+    lights.clear();
     for (int k = 0; k < LightRig::kMaxLights; ++k) {
         if (!s.rig->slotActive(k))
             continue;
